@@ -1,0 +1,24 @@
+// A full-screen triangle with a vertical gradient, drawn before the scene with depth off.
+
+#if defined VERTEX_SHADER
+
+out float v_height;
+
+void main() {
+    vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2) * 2.0 - 1.0;
+    v_height = p.y * 0.5 + 0.5;
+    gl_Position = vec4(p, 0.0, 1.0);
+}
+
+#elif defined FRAGMENT_SHADER
+
+in float v_height;
+uniform vec3 u_top;
+uniform vec3 u_bottom;
+out vec4 frag_color;
+
+void main() {
+    frag_color = vec4(mix(u_bottom, u_top, v_height), 1.0);
+}
+
+#endif

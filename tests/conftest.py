@@ -1,0 +1,27 @@
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+GOLDEN = Path(__file__).parent / "golden"
+
+
+def pytest_addoption(parser):
+    parser.addoption("--update-golden", action="store_true", help="rewrite tests/golden/*.png from the current renderer")
+
+
+@pytest.fixture(scope="session")
+def offscreen():
+    """One standalone GL context for the whole run (the backend $TESSERA_GL_BACKEND asks for, else auto)."""
+    from viewer.offscreen import OffscreenRenderer
+
+    renderer = OffscreenRenderer(os.environ.get("TESSERA_GL_BACKEND"))
+    yield renderer
+    renderer.release()
+
+
+@pytest.fixture
+def update_golden(request) -> bool:
+    return request.config.getoption("--update-golden")

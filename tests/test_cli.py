@@ -1,0 +1,108 @@
+"""The `tessera` command as a user runs it: outputs, and one-line errors with exit code 2."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from imagecompare import compare, load
+from viewer.cli import main
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_scenes_lists_every_parameter(capsys):
+    code, out, _ = run(capsys, "scenes")
+    assert code == 0
+    for key in ("sphere.latitudes", "sphere.layout", "shapes.shape", "display.strip_colors", "render.samples"):
+        assert key in out
+    assert "[1, 256]" in out and "one of strips, list" in out
+
+
+def test_render_writes_png_of_requested_size(capsys, tmp_path):
+    out_png = tmp_path / "s.png"
+    code, out, _ = run(capsys, "render", "sphere", "--set", "sphere.latitudes=6", "--set", "sphere.normals=facet",
+                       "--set", "display.strip_colors=true", "--size", "200x120", "--samples", "4", "--out", str(out_png))
+    assert code == 0
+    assert Image.open(out_png).size == (200, 120)
+    assert "strip + fan indices" in out and "list indices" in out
+
+
+def test_settings_file_reproduces_image(capsys, tmp_path):
+    first = tmp_path / "a.png"
+    code, _, _ = run(capsys, "render", "shapes", "--set", "shapes.shape=icosahedron", "--set", "camera.azimuth=70",
+                     "--size", "96x96", "--out", str(first), "--save-settings")
+    assert code == 0
+    again = tmp_path / "again.png"
+    code, _, _ = run(capsys, "render", "--settings", str(first.with_suffix(".json")), "--out", str(again))
+    assert code == 0
+    assert np.array_equal(load(first), load(again))
+    # ...and a different setting on top of the file gives a different picture
+    other = tmp_path / "other.png"
+    run(capsys, "render", "--settings", str(first.with_suffix(".json")), "--set", "camera.azimuth=10", "--out", str(other))
+    assert not compare(load(other), load(first)).matches
+
+
+@pytest.mark.parametrize(
+    "argv, words",
+    [
+        (["render", "sphere", "--set", "sphere.latitudez=3"], ["unknown key", "latitudes"]),
+        (["render", "sphere", "--set", "sphere.latitudes=-3"], ["sphere.latitudes", "[1, 256]"]),
+        (["render", "sphere", "--size", "800by600"], ["--size", "WIDTHxHEIGHT"]),
+        (["render", "sphere", "--size", "8x6"], ["render.width", "[16, 8192]"]),
+        (["render", "teacup"], ["unknown scene 'teacup'", "shapes, sphere"]),
+        (["render", "sphere", "--out", "/proc/nope/x.png"], ["cannot write", "/proc"]),
+        (["render", "--settings", "/nonexistent/s.json"], ["/nonexistent/s.json", "cannot read"]),
+        (["render", "sphere", "--backend", "vulkan"], ["vulkan", "auto, egl, osmesa"]),
+        (["render"], ["scene name or --settings"]),
+    ],
+)
+def test_bad_input_exits_2_with_one_line(capsys, tmp_path, argv, words):
+    if "--out" not in argv:
+        argv = argv + ["--out", str(tmp_path / "x.png")]
+    code, out, err = run(capsys, *argv)
+    assert code == 2
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("tessera: error:"), err
+    for w in words:
+        assert w in lines[0]
+    assert "Traceback" not in err
+    assert not (tmp_path / "x.png").exists()
+
+
+def test_info_lists_both_backends(capsys):
+    code, out, _ = run(capsys, "info")
+    assert code == 0
+    assert out.startswith("egl ") and "\nosmesa " in out
+    assert "OpenGL 4." in out and "tessellation" in out
+
+
+def test_console_entry_point_runs_as_module(tmp_path):
+    """`python -m viewer` is the same program as the `tessera` script (and errors cleanly)."""
+    proc = subprocess.run([sys.executable, "-m", "viewer", "render", "sphere", "--set", "sphere.bogus=1"],
+                          capture_output=True, text=True, cwd=tmp_path,
+                          env={**os.environ, "PYTHONPATH": str(REPO)})
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1, proc.stderr
+
+
+def test_gallery_writes_presets_settings_and_contact_sheet(capsys, tmp_path):
+    code, out, _ = run(capsys, "gallery", "--out", str(tmp_path), "--size", "64x64")
+    assert code == 0
+    pngs = sorted(p.name for p in tmp_path.glob("*.png"))
+    assert "gallery.png" in pngs and "sphere-strips.png" in pngs
+    settings = json.loads((tmp_path / "sphere-strips.json").read_text())
+    assert settings["scene"] == "sphere" and settings["display"]["strip_colors"] is True
+    assert Image.open(tmp_path / "gallery.png").size[0] == 4 * 64

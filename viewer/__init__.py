@@ -1,0 +1,1 @@
+"""tessera's viewer: everything OpenGL (context, GPU buffers, renderer, scenes, CLI)."""

@@ -1,0 +1,95 @@
+"""Offscreen rendering: settings -> scene build -> GPU upload -> MSAA framebuffer -> RGB image."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import moderngl
+import numpy as np
+from PIL import Image
+
+from viewer.context import create_context
+from viewer.errors import SettingsError, TesseraError
+from viewer.gpu import GpuMesh
+from viewer.renderer import Renderer
+from viewer.scenes import get_scene
+from viewer.settings import Settings
+
+
+class RenderTarget:
+    """A (multisampled) color+depth framebuffer and, when multisampled, a resolve framebuffer."""
+
+    def __init__(self, ctx: moderngl.Context, size: tuple[int, int], samples: int):
+        self.ctx, self.size, self.samples = ctx, size, samples
+        self.fbo = ctx.framebuffer(ctx.renderbuffer(size, 4, samples=samples), ctx.depth_renderbuffer(size, samples=samples))
+        self.resolve = ctx.framebuffer(ctx.renderbuffer(size, 4)) if samples > 1 else self.fbo
+
+    def read(self) -> np.ndarray:
+        """The image as (H, W, 3) uint8, top row first."""
+        if self.resolve is not self.fbo:
+            self.ctx.copy_framebuffer(self.resolve, self.fbo)
+        data = self.resolve.read(components=3, alignment=1)
+        return np.frombuffer(data, np.uint8).reshape(self.size[1], self.size[0], 3)[::-1]
+
+    def release(self) -> None:
+        for fb in {self.fbo, self.resolve}:
+            for att in (*fb.color_attachments, fb.depth_attachment):
+                if att is not None:
+                    att.release()
+            fb.release()
+
+
+class OffscreenRenderer:
+    """Owns a standalone context; renders Settings to images. Reuses programs and framebuffers."""
+
+    def __init__(self, backend: str | None = None, ctx: moderngl.Context | None = None):
+        if ctx is None:
+            ctx, backend = create_context(backend)
+        self.ctx, self.backend = ctx, backend
+        self.renderer = Renderer(ctx)
+        self._target: RenderTarget | None = None
+
+    def target(self, size: tuple[int, int], samples: int) -> RenderTarget:
+        if samples > self.ctx.max_samples:
+            raise SettingsError(f"render.samples={samples} is more than this GL context allows ({self.ctx.max_samples})")
+        samples = 0 if samples <= 1 else samples
+        t = self._target
+        if t is None or t.size != size or t.samples != samples:
+            if t is not None:
+                t.release()
+            self._target = t = RenderTarget(self.ctx, size, samples)
+        return t
+
+    def build(self, settings: Settings) -> GpuMesh:
+        geometry = get_scene(settings.scene)().build(settings.params)
+        return GpuMesh(self.ctx, geometry)
+
+    def draw(self, mesh: GpuMesh, settings: Settings) -> np.ndarray:
+        r = settings.render
+        target = self.target((r.width, r.height), r.samples)
+        target.fbo.use()
+        self.renderer.draw(mesh, settings.display, settings.camera, target.size)
+        return target.read()
+
+    def render(self, settings: Settings) -> tuple[np.ndarray, dict]:
+        mesh = self.build(settings)
+        try:
+            return self.draw(mesh, settings), mesh.stats
+        finally:
+            mesh.release()
+
+    def release(self) -> None:
+        if self._target is not None:
+            self._target.release()
+        self.ctx.release()
+
+
+def save_png(image: np.ndarray, path: str | Path) -> Path:
+    path = Path(path)
+    try:
+        if path.parent and not path.parent.exists():
+            path.parent.mkdir(parents=True, exist_ok=True)
+        Image.fromarray(image).save(path, format="PNG")
+    except (OSError, ValueError) as exc:
+        raise TesseraError(f"cannot write {path}: {getattr(exc, 'strerror', None) or exc}") from None
+    return path

@@ -1,0 +1,24 @@
+"""The scene registry: `tessera scenes` lists what is registered here, in this order."""
+
+from __future__ import annotations
+
+from viewer.errors import SettingsError
+from viewer.scenes.base import Draw, Scene, SceneGeometry
+from viewer.scenes.shapes import ShapesScene
+from viewer.scenes.sphere import SphereScene
+
+SCENES: dict[str, type[Scene]] = {cls.name: cls for cls in (ShapesScene, SphereScene)}
+
+
+def scene_names() -> list[str]:
+    return list(SCENES)
+
+
+def get_scene(name: str) -> type[Scene]:
+    try:
+        return SCENES[name]
+    except KeyError:
+        raise SettingsError(f"unknown scene {name!r}; valid scenes: {', '.join(SCENES)}") from None
+
+
+__all__ = ["Draw", "Scene", "SceneGeometry", "SCENES", "get_scene", "scene_names"]

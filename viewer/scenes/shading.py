@@ -1,0 +1,24 @@
+"""Normals for a triangle list according to the scenes' `normals` / `weighting` parameters."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from geometry.normals import split_facets, vertex_normals
+from viewer.scenes.base import Draw, SceneGeometry
+
+
+def triangle_list_geometry(positions, faces, normals_mode: str, weighting: str, exact=None, info=None) -> SceneGeometry:
+    """Facet mode splits vertices per face (3F vertices, each with its face normal: the classic way
+    to get flat shading from per-vertex attributes); vertex mode averages face normals."""
+    info = dict(info or {})
+    if normals_mode == "facet":
+        positions, faces, normals = split_facets(positions, faces)
+        info["normals"] = "facet: vertices split per face"
+    elif normals_mode == "exact" and exact is not None:
+        normals = exact
+        info["normals"] = "exact (analytic)"
+    else:
+        normals = vertex_normals(positions, faces, weighting=weighting)
+        info["normals"] = f"vertex: {weighting}-weighted average of face normals"
+    return SceneGeometry(np.asarray(positions), np.asarray(normals), [Draw("triangles", np.asarray(faces))], info=info)
