@@ -1,4 +1,5 @@
-// A full-screen triangle with a vertical gradient, drawn before the scene with depth off.
+// A full-screen triangle at the far plane with a vertical gradient, drawn after the scene with
+// depth test <=, so it only fills the pixels the scene left empty.
 
 #if defined VERTEX_SHADER
 
@@ -7,7 +8,7 @@ out float v_height;
 void main() {
     vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2) * 2.0 - 1.0;
     v_height = p.y * 0.5 + 0.5;
-    gl_Position = vec4(p, 0.0, 1.0);
+    gl_Position = vec4(p, 1.0, 1.0);  // depth 1.0: the cleared value
 }
 
 #elif defined FRAGMENT_SHADER

@@ -44,6 +44,8 @@ void main() {
 
 #elif defined FRAGMENT_SHADER
 
+// Variants are compiled per setting (FLAT, COLOR_MODE, WIREFRAME) rather than branched on
+// uniforms: on a software rasterizer every untaken branch still costs.
 in FRAG_BLOCK {
     vec3 pos;
     vec3 normal;
@@ -52,27 +54,32 @@ in FRAG_BLOCK {
 #endif
 } fin;
 
-uniform bool u_flat;        // facet normal from screen-space derivatives of the position
-uniform int u_color_mode;   // 0: base color, 1: per draw call (u_draw_id), 2: per triangle
-uniform int u_draw_id;
-uniform vec3 u_color;       // sRGB
-uniform vec3 u_wire_color;  // sRGB
+uniform vec3 u_color;       // display color (sRGB-ish)
+#if COLOR_MODE == 1
+uniform int u_draw_id;      // one color per draw call: per strip / fan
+#endif
+#if defined WIREFRAME
+uniform vec3 u_wire_color;
 uniform float u_wire_width; // pixels
+#endif
 out vec4 frag_color;
 
 void main() {
-    vec3 n;
-    if (u_flat) {
-        // The derivative cross product always faces the viewer, front or back face alike.
-        n = normalize(cross(dFdx(fin.pos), dFdy(fin.pos)));
-    } else {
-        n = normalize(fin.normal);
-        if (!gl_FrontFacing) n = -n;  // two-sided lighting for open meshes
-    }
+#if defined FLAT
+    // Facet normal from screen-space derivatives; the cross product always faces the viewer.
+    vec3 n = normalize(cross(dFdx(fin.pos), dFdy(fin.pos)));
+#else
+    vec3 n = normalize(fin.normal);
+    if (!gl_FrontFacing) n = -n;  // two-sided lighting for open meshes
+#endif
+#if COLOR_MODE == 1
+    vec3 albedo = id_color(u_draw_id);
+#elif COLOR_MODE == 2
+    vec3 albedo = id_color(gl_PrimitiveID);  // one color per listed triangle
+#else
     vec3 albedo = u_color;
-    if (u_color_mode == 1) albedo = id_color(u_draw_id);
-    else if (u_color_mode == 2) albedo = id_color(gl_PrimitiveID);
-    vec3 color = to_srgb(shade(n, fin.pos, to_linear(albedo)));
+#endif
+    vec3 color = to_display(shade(n, to_linear(albedo)));
 #if defined WIREFRAME
     vec3 d = fwidth(fin.bary);
     vec3 a = smoothstep(d * (u_wire_width - 0.5), d * (u_wire_width + 0.5), fin.bary);

@@ -50,10 +50,9 @@ class GpuMesh:
     def vao(self, program: moderngl.Program) -> moderngl.VertexArray:
         key = program.glo
         if key not in self._vaos:
-            self._vaos[key] = self.ctx.vertex_array(
-                program, [(self.vbo, "3f 3f", "in_position", "in_normal")],
-                index_buffer=self.ibo, index_element_size=4,
-            )
+            # A variant that never reads the normal (facet shading) has it optimised away: skip it.
+            layout = (self.vbo, "3f 3f", "in_position", "in_normal") if "in_normal" in program else (self.vbo, "3f 3x4", "in_position")
+            self._vaos[key] = self.ctx.vertex_array(program, [layout], index_buffer=self.ibo, index_element_size=4)
         return self._vaos[key]
 
     def draw(self, program: moderngl.Program, draw_id=None) -> None:

@@ -33,33 +33,45 @@ class Renderer:
             self._programs[key] = self.ctx.program(**program_sources(name, defines, stages))
         return self._programs[key]
 
+    def mesh_program(self, mesh: GpuMesh, display: DisplayParams) -> moderngl.Program:
+        """The surface program variant for these settings (compiled once, then cached)."""
+        defines = {"COLOR_MODE": 0 if not display.strip_colors else (2 if mesh.per_triangle_ids else 1)}
+        if mesh.flat:
+            defines["FLAT"] = 1
+        stages = ("vertex_shader", "fragment_shader")
+        if display.wireframe:
+            defines["WIREFRAME"] = 1
+            stages = ("vertex_shader", "geometry_shader", "fragment_shader")
+        return self.program("mesh.glsl", stages, **defines)
+
     def draw(self, mesh: GpuMesh, display: DisplayParams, cam: CameraParams, size: tuple[int, int]) -> None:
         ctx = self.ctx
         width, height = size
         ctx.viewport = (0, 0, width, height)
-        top, bottom = BACKGROUNDS[display.background]
-        ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
-        bg = self.program("background.glsl")
-        bg["u_top"].value, bg["u_bottom"].value = top, bottom
-        ctx.clear(depth=1.0)
-        self._background_vao.render(moderngl.TRIANGLES, vertices=3)
-
         ctx.enable(moderngl.DEPTH_TEST)
+        ctx.disable(moderngl.CULL_FACE)
+        ctx.depth_func = "<"
+        ctx.clear(depth=1.0)
+
         view, proj = camera.matrices(cam, mesh.center, mesh.radius, width / height)
-        stages = ("vertex_shader", "geometry_shader", "fragment_shader") if display.wireframe else ("vertex_shader", "fragment_shader")
-        prog = self.program("mesh.glsl", stages, **({"WIREFRAME": 1} if display.wireframe else {}))
-        _set(prog, u_view=view, u_proj=proj, u_flat=mesh.flat, u_color=display.color)
-        color_mode = 0 if not display.strip_colors else (2 if mesh.per_triangle_ids else 1)
-        _set(prog, u_color_mode=color_mode)
-        if display.wireframe:
-            _set(prog, u_wire_color=WIRE_COLOR, u_wire_width=display.wire_width)
-        mesh.draw(prog, prog["u_draw_id"] if color_mode == 1 else None)
+        prog = self.mesh_program(mesh, display)
+        _set(prog, u_view=view, u_proj=proj, u_color=display.color, u_wire_color=WIRE_COLOR,
+             u_wire_width=display.wire_width)
+        mesh.draw(prog, prog["u_draw_id"] if "u_draw_id" in prog else None)
 
         if display.normal_vectors:
             lines = self.program("normals.glsl")
             _set(lines, u_view=view, u_proj=proj, u_flat=mesh.flat, u_line_color=NORMAL_COLOR,
                  u_length=display.normal_length * mesh.radius)
             mesh.draw(lines)
+
+        # The background goes last, at the far plane, so only pixels the scene left empty pay for it.
+        top, bottom = BACKGROUNDS[display.background]
+        bg = self.program("background.glsl")
+        bg["u_top"].value, bg["u_bottom"].value = top, bottom
+        ctx.depth_func = "<="
+        self._background_vao.render(moderngl.TRIANGLES, vertices=3)
+        ctx.depth_func = "<"
 
 
 def _set(prog: moderngl.Program, **uniforms) -> None:
