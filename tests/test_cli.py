@@ -44,7 +44,7 @@ def test_render_writes_png_of_requested_size(capsys, tmp_path):
 def test_settings_file_reproduces_image(capsys, tmp_path):
     first = tmp_path / "a.png"
     code, _, _ = run(capsys, "render", "shapes", "--set", "shapes.shape=icosahedron", "--set", "camera.azimuth=70",
-                     "--size", "96x96", "--out", str(first), "--save-settings")
+                     "--size", "96x96", "--out", str(first))
     assert code == 0
     again = tmp_path / "again.png"
     code, _, _ = run(capsys, "render", "--settings", str(first.with_suffix(".json")), "--out", str(again))
@@ -54,6 +54,8 @@ def test_settings_file_reproduces_image(capsys, tmp_path):
     other = tmp_path / "other.png"
     run(capsys, "render", "--settings", str(first.with_suffix(".json")), "--set", "camera.azimuth=10", "--out", str(other))
     assert not compare(load(other), load(first)).matches
+    run(capsys, "render", "sphere", "--size", "32x32", "--no-settings", "--out", str(tmp_path / "bare.png"))
+    assert (tmp_path / "bare.png").exists() and not (tmp_path / "bare.json").exists()
 
 
 @pytest.mark.parametrize(

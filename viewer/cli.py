@@ -27,7 +27,8 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--settings", metavar="FILE", help="JSON settings file (e.g. the one a screenshot writes)")
     _common_render_args(r)
     r.add_argument("--out", metavar="PNG", help="output path (default: SCENE.png)")
-    r.add_argument("--save-settings", action="store_true", help="also write the settings JSON beside the PNG")
+    r.add_argument("--no-settings", action="store_true",
+                   help="do not write the settings JSON beside the PNG (written by default, so every image can be reproduced)")
 
     g = sub.add_parser("gallery", help="render every scene's presets and a contact sheet")
     g.add_argument("--out", default="out", metavar="DIR", help="output folder (default: out/)")
@@ -100,7 +101,7 @@ def cmd_render(args) -> int:
     image, stats = renderer.render(settings)
     ms = (time.perf_counter() - t0) * 1e3
     save_png(image, out)
-    if args.save_settings:
+    if not args.no_settings:
         settings.save(out.with_suffix(".json"))
     summary = ", ".join(f"{k} {v}" for k, v in stats.items())
     print(f"{out}: {settings.render.width}x{settings.render.height} {settings.scene} ({renderer.backend}, {ms:.0f} ms): {summary}")
