@@ -1,11 +1,7 @@
 from __future__ import annotations
 
 import os
-from pathlib import Path
-
 import pytest
-
-GOLDEN = Path(__file__).parent / "golden"
 
 
 def pytest_addoption(parser):

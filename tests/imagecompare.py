@@ -15,24 +15,31 @@ from PIL import Image
 
 CHANNEL_THRESHOLD = 16
 MAX_DIFF_FRACTION = 0.005
+GOLDEN = Path(__file__).parent / "golden"
 FAILURES = Path(__file__).parent / "_failures"
+
+
+# imgui text is rasterised on the CPU (stb_truetype) and only blended by GL, so panel images are
+# compared much more strictly: one changed digit must show.
+UI_MAX_DIFF_FRACTION = 0.0001
 
 
 @dataclass
 class Comparison:
     fraction: float  # of pixels that differ
     max_delta: int
+    max_fraction: float = MAX_DIFF_FRACTION
 
     @property
     def matches(self) -> bool:
-        return self.fraction <= MAX_DIFF_FRACTION
+        return self.fraction <= self.max_fraction
 
 
-def compare(actual: np.ndarray, expected: np.ndarray) -> Comparison:
+def compare(actual: np.ndarray, expected: np.ndarray, max_fraction: float = MAX_DIFF_FRACTION) -> Comparison:
     if actual.shape != expected.shape:
-        return Comparison(1.0, 255)
+        return Comparison(1.0, 255, max_fraction)
     delta = np.abs(actual.astype(np.int16) - expected.astype(np.int16)).max(axis=-1)
-    return Comparison(float((delta > CHANNEL_THRESHOLD).mean()), int(delta.max()))
+    return Comparison(float((delta > CHANNEL_THRESHOLD).mean()), int(delta.max()), max_fraction)
 
 
 def diff_image(actual: np.ndarray, expected: np.ndarray) -> np.ndarray:
@@ -57,3 +64,23 @@ def write_failure(name: str, actual: np.ndarray, expected: np.ndarray | None) ->
 
 def load(path: Path) -> np.ndarray:
     return np.asarray(Image.open(path).convert("RGB"))
+
+
+def check_golden(name: str, image: np.ndarray, update: bool, max_fraction: float = MAX_DIFF_FRACTION) -> None:
+    """Compare with tests/golden/<name>.png (or rewrite it with --update-golden); fail with paths."""
+    import pytest
+
+    path = GOLDEN / f"{name}.png"
+    if update:
+        GOLDEN.mkdir(exist_ok=True)
+        Image.fromarray(image).save(path)
+        return
+    if not path.exists():
+        paths = write_failure(name, image, None)
+        pytest.fail(f"no golden {path}; rendered {paths[0]}; run pytest --update-golden and review the picture")
+    expected = load(path)
+    result = compare(image, expected, max_fraction)
+    if not result.matches:
+        paths = write_failure(name, image, expected)
+        pytest.fail(f"{name}: {result.fraction:.3%} of pixels differ (max delta {result.max_delta}, "
+                    f"allowed {max_fraction:.3%}); see {', '.join(map(str, paths))}")

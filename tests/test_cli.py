@@ -108,3 +108,19 @@ def test_gallery_writes_presets_settings_and_contact_sheet(capsys, tmp_path):
     settings = json.loads((tmp_path / "sphere-strips.json").read_text())
     assert settings["scene"] == "sphere" and settings["display"]["strip_colors"] is True
     assert Image.open(tmp_path / "gallery.png").size[0] == 4 * 64
+
+
+@pytest.mark.parametrize("display", [None, ":4242"])
+def test_main_job_without_a_usable_display_renders_the_gallery(tmp_path, display):
+    """`tessera` with no display, or one glfw cannot open, says so in one line and renders out/."""
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    if display:
+        env["DISPLAY"] = display
+    proc = subprocess.run([sys.executable, "-m", "viewer"], capture_output=True, text=True, cwd=tmp_path,
+                          env={**env, "PYTHONPATH": str(REPO)}, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    first = proc.stdout.splitlines()[0]
+    assert first.startswith("tessera: ") and "rendering the gallery offscreen into out/" in first
+    assert ("no display" in first) if display is None else ("cannot open a window" in first)
+    assert (tmp_path / "out" / "gallery.png").exists()
+    assert "Traceback" not in proc.stderr

@@ -9,6 +9,7 @@ import sys
 import time
 from pathlib import Path
 
+from geometry.errors import GeometryError
 from viewer.errors import SettingsError, TesseraError
 from viewer.settings import SHARED, Settings
 
@@ -18,6 +19,13 @@ _SIZE = re.compile(r"^\s*(\d+)\s*[xX×]\s*(\d+)\s*$")
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="tessera", description="Real-time demo of geometric representations (OpenGL).")
     p.add_argument("--backend", help="offscreen GL backend: auto (default), egl or osmesa; also $TESSERA_GL_BACKEND")
+    window = p.add_argument_group("the window (no COMMAND)")
+    window.add_argument("--scene", help="scene to open (default: the first, see `tessera scenes`)")
+    window.add_argument("--settings", dest="window_settings", metavar="FILE", help="start from a settings JSON")
+    window.add_argument("--set", dest="window_set", action="append", default=[], metavar="SECTION.KEY=VALUE",
+                        help="override a parameter (repeatable)")
+    window.add_argument("--window-size", default="1280x720", metavar="WxH", help="window size (default 1280x720)")
+    window.add_argument("--screenshot-dir", default="screenshots", metavar="DIR", help="where S / Screenshot writes")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
 
     sub.add_parser("scenes", help="list scenes and every parameter with default, range and help")
@@ -153,11 +161,36 @@ def cmd_info(args) -> int:
 
 
 def cmd_default(args) -> int:
-    has_display = bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
-    why = "the interactive window is not in this build yet" if has_display else "no display (DISPLAY and WAYLAND_DISPLAY are unset)"
+    """The main job: the window where there is a display, else the gallery offscreen into out/."""
+    if args.window_settings:
+        settings = Settings.load(args.window_settings)
+        if args.scene and args.scene != settings.scene:
+            settings = Settings.default(args.scene)
+    else:
+        settings = Settings.default(args.scene or next(iter(_scenes())))
+    for assignment in args.window_set:
+        settings = settings.with_override(assignment)
+    size = parse_size(args.window_size)
+
+    if os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"):
+        from viewer.app import WindowUnavailable, run_window
+
+        try:
+            run_window(settings, size, Path(args.screenshot_dir))
+            return 0
+        except WindowUnavailable as exc:
+            why = str(exc)
+    else:
+        why = "no display (DISPLAY and WAYLAND_DISPLAY are unset)"
     print(f"tessera: {why}; rendering the gallery offscreen into out/")
     args.out, args.set, args.size, args.samples = "out", [], "400x400", None
     return cmd_gallery(args)
+
+
+def _scenes():
+    from viewer.scenes import SCENES
+
+    return SCENES
 
 
 COMMANDS = {"render": cmd_render, "gallery": cmd_gallery, "scenes": cmd_scenes, "info": cmd_info, None: cmd_default}
@@ -167,7 +200,7 @@ def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
         return COMMANDS[args.command](args)
-    except TesseraError as exc:
+    except (TesseraError, GeometryError) as exc:
         print(f"tessera: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

@@ -17,17 +17,28 @@ from viewer.settings import Settings
 
 
 class RenderTarget:
-    """A (multisampled) color+depth framebuffer and, when multisampled, a resolve framebuffer."""
+    """A color+depth framebuffer (multisampled when samples > 1) and the texture its image
+    ends up in: the color attachment itself, or a resolve target for the multisampled case."""
 
     def __init__(self, ctx: moderngl.Context, size: tuple[int, int], samples: int):
         self.ctx, self.size, self.samples = ctx, size, samples
-        self.fbo = ctx.framebuffer(ctx.renderbuffer(size, 4, samples=samples), ctx.depth_renderbuffer(size, samples=samples))
-        self.resolve = ctx.framebuffer(ctx.renderbuffer(size, 4)) if samples > 1 else self.fbo
+        depth = ctx.depth_renderbuffer(size, samples=samples)
+        if samples > 1:
+            self.fbo = ctx.framebuffer(ctx.renderbuffer(size, 4, samples=samples), depth)
+            self.texture = ctx.texture(size, 4)
+            self.resolve = ctx.framebuffer(self.texture)
+        else:
+            self.texture = ctx.texture(size, 4)
+            self.fbo = self.resolve = ctx.framebuffer(self.texture, depth)
+
+    def finish(self) -> None:
+        """Resolve the multisampled image into `texture` (nothing to do without multisampling)."""
+        if self.resolve is not self.fbo:
+            self.ctx.copy_framebuffer(self.resolve, self.fbo)
 
     def read(self) -> np.ndarray:
         """The image as (H, W, 3) uint8, top row first."""
-        if self.resolve is not self.fbo:
-            self.ctx.copy_framebuffer(self.resolve, self.fbo)
+        self.finish()
         data = self.resolve.read(components=3, alignment=1)
         return np.frombuffer(data, np.uint8).reshape(self.size[1], self.size[0], 3)[::-1]
 
@@ -68,7 +79,7 @@ class OffscreenRenderer:
         r = settings.render
         target = self.target((r.width, r.height), r.samples)
         target.fbo.use()
-        self.renderer.draw(mesh, settings.display, settings.camera, target.size)
+        self.renderer.draw(mesh, settings.display, settings.camera, (0, 0, *target.size))
         return target.read()
 
     def render(self, settings: Settings) -> tuple[np.ndarray, dict]:

@@ -44,14 +44,17 @@ class Renderer:
             stages = ("vertex_shader", "geometry_shader", "fragment_shader")
         return self.program("mesh.glsl", stages, **defines)
 
-    def draw(self, mesh: GpuMesh, display: DisplayParams, cam: CameraParams, size: tuple[int, int]) -> None:
+    def draw(self, mesh: GpuMesh, display: DisplayParams, cam: CameraParams, viewport: tuple[int, int, int, int]) -> None:
+        """Draw into the bound framebuffer's `viewport` (x, y, width, height in pixels)."""
         ctx = self.ctx
-        width, height = size
-        ctx.viewport = (0, 0, width, height)
+        width, height = viewport[2], viewport[3]
+        ctx.viewport = viewport
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.disable(moderngl.CULL_FACE)
         ctx.depth_func = "<"
+        ctx.scissor = viewport  # the clear must not touch the rest of a window (the panel side)
         ctx.clear(depth=1.0)
+        ctx.scissor = None
 
         view, proj = camera.matrices(cam, mesh.center, mesh.radius, width / height)
         prog = self.mesh_program(mesh, display)

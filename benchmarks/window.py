@@ -1,0 +1,128 @@
+"""Frame time of the real window (glfw, vsync off) at 1280x720 for each scene's defaults, with the
+panel shown and hidden, under the current DISPLAY or a private Xvfb when there is none.
+
+  orbit      the camera turns a little every frame (dragging): the 3D view is re-drawn each frame
+             (single-sampled while it moves, see viewer/progressive.py), panel shown
+  hidden     the same with the panel hidden (H): the 3D view takes the whole window
+  panel      orbit minus the same frames without the panel (3D view kept at the same size)
+  still      nothing moves: the refined (MSAA) image is presented, panel shown
+  refine     the one frame that re-draws the view with MSAA once it stops moving
+
+Targets (2-core machine, llvmpipe): every scene >= 60 fps (<= 16.7 ms) with the panel shown, and
+the panel <= 1.5 ms per frame.
+
+    .venv/bin/python benchmarks/window.py [--frames 120]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
+sys.path.insert(0, str(REPO / "tests"))
+
+SIZE = (1280, 720)
+
+
+def measure(app, frames: int, moving: bool) -> float:
+    from viewer import orbit
+
+    app.run(frames=10)  # warm up: shaders, caches, imgui layout
+    times = []
+    for _ in range(frames):
+        t = time.perf_counter()
+        if moving:
+            app._set_camera(orbit.orbit(app.settings.camera, 2.0, 0.0))
+        app.frame()
+        app.window.swap_buffers()
+        times.append(time.perf_counter() - t)
+    return float(np.median(times) * 1e3)
+
+
+def refine_ms(app) -> float:
+    """Time of the frame that draws the multisampled image once the view stops."""
+    for _ in range(100):
+        t = time.perf_counter()
+        app.frame()
+        app.ctx.finish()
+        ms = (time.perf_counter() - t) * 1e3
+        app.window.swap_buffers()
+        if app.view.last_pass == "refine":
+            return ms
+        time.sleep(0.01)
+    return float("nan")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--frames", type=int, default=120)
+    ap.add_argument("--rounds", type=int, default=3, help="repeat and keep each column's best median (machine noise)")
+    args = ap.parse_args()
+
+    server = None
+    if not os.environ.get("DISPLAY"):
+        from xserver import Xvfb
+
+        server = Xvfb()
+        os.environ["DISPLAY"] = server.display
+    try:
+        run(args.frames, args.rounds)
+    finally:
+        if server:
+            server.stop()
+
+
+def run(frames: int, rounds: int) -> None:
+    from viewer.app import App, open_window
+    from viewer.scenes import SCENES
+    from viewer.settings import Settings
+
+    class BenchApp(App):
+        pin_view = False  # keep the 3D view right of the (hidden) panel: the panel's cost alone
+
+        def view_viewport(self):
+            if not self.pin_view:
+                return super().view_viewport()
+            shown, self.panel_visible = self.panel_visible, True
+            try:
+                return super().view_viewport()
+            finally:
+                self.panel_visible = shown
+
+    window = open_window(SIZE, vsync=False)
+    app = BenchApp(window, Settings.default(next(iter(SCENES))), Path("/tmp"))
+    print(f"window {SIZE[0]}x{SIZE[1]}, {window.ctx.info['GL_RENDERER']}, MSAA {app.settings.render.samples} when still, "
+          f"median of {frames} frames (ms)")
+    print(f"{'scene':<10} {'orbit':>8} {'fps':>6} {'hidden':>8} {'panel':>8} {'still':>8} {'refine':>8}")
+    worst, worst_panel = 0.0, 0.0
+    for name in SCENES:
+        app.select_scene(name)
+        best: dict[str, float] = {}
+        for _ in range(rounds):
+            app.panel_visible, app.pin_view = True, False
+            row = {"moving": measure(app, frames, moving=True), "still": measure(app, frames, moving=False)}
+            app.settings = app.settings.with_values("camera", azimuth=app.settings.camera.azimuth + 1)
+            row["refine"] = refine_ms(app)
+            app.panel_visible = False
+            row["hidden"] = measure(app, frames, moving=True)
+            app.pin_view = True
+            row["pinned"] = measure(app, frames, moving=True)
+            best = {k: min(v, best.get(k, v)) for k, v in row.items()}
+        moving, still, refine, hidden = best["moving"], best["still"], best["refine"], best["hidden"]
+        panel = moving - best["pinned"]
+        worst, worst_panel = max(worst, moving), max(worst_panel, panel)
+        print(f"{name:<10} {moving:>8.2f} {1000 / moving:>6.0f} {hidden:>8.2f} {panel:>8.2f} {still:>8.2f} {refine:>8.2f}")
+    print(f"slowest scene while orbiting with the panel: {worst:.2f} ms ({1000 / worst:.0f} fps; target <= 16.7 ms); "
+          f"panel at most {worst_panel:.2f} ms (target <= 1.5 ms)")
+    app.release()
+
+
+if __name__ == "__main__":
+    main()

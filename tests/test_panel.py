@@ -1,0 +1,102 @@
+"""The imgui panel drawn offscreen by our moderngl imgui renderer, against a golden."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from imgui_bundle import imgui
+
+from imagecompare import GOLDEN, UI_MAX_DIFF_FRACTION, check_golden, compare, load
+from viewer.imgui_renderer import ImguiRenderer
+from viewer.offscreen import RenderTarget
+from viewer.panel import PANEL_WIDTH, Panel, PanelStatus
+from viewer.settings import Settings
+
+SIZE = (int(PANEL_WIDTH) + 10, 640)
+STATUS = PanelStatus(stats={"vertices": 290, "triangles": 576}, frame_ms=16.0, renderer="test renderer")
+
+
+@pytest.fixture
+def gui(offscreen):
+    imgui.create_context()
+    io = imgui.get_io()
+    io.set_ini_filename("")
+    io.display_size = SIZE
+    renderer = ImguiRenderer(offscreen.ctx)
+    target = RenderTarget(offscreen.ctx, SIZE, 0)
+    yield offscreen.ctx, renderer, target
+    target.release()
+    renderer.release()
+    imgui.destroy_context()
+
+
+def draw_panel(gui, settings: Settings, status: PanelStatus = STATUS, frames: int = 3):
+    """A few frames, as imgui sizes windows from the previous frame; returns image and actions."""
+    ctx, renderer, target = gui
+    panel = Panel()
+    for _ in range(frames):
+        imgui.get_io().delta_time = 1 / 60
+        imgui.new_frame()
+        actions = panel.draw(settings, status, float(SIZE[1]))
+        imgui.render()
+        target.fbo.use()
+        ctx.clear(0.3, 0.35, 0.4, 1.0)
+        panel.clear_background(ctx, SIZE)
+        renderer.render(imgui.get_draw_data())
+    return target.read(), panel, actions
+
+
+SPHERE = Settings.default("sphere")
+
+
+def test_panel_golden(gui, update_golden):
+    image, panel, actions = draw_panel(gui, SPHERE)
+    assert actions == []
+    # text is there: many bright glyph pixels in the parameter rows
+    bright = (image[:, : int(PANEL_WIDTH)].min(axis=-1) > 200).sum()
+    assert bright > 2000, bright
+    assert {"sphere.latitudes", "display.wireframe", "display.facet_normals", "screenshot"} <= set(panel.item_rects)
+    check_golden("panel-sphere", image, update_golden, UI_MAX_DIFF_FRACTION)
+
+
+@pytest.mark.parametrize("section, key, value", [("sphere", "latitudes", 13), ("display", "wireframe", True),
+                                                 ("sphere", "layout", "list")])
+def test_panel_shows_widget_values(gui, section, key, value):
+    """Sensitivity: one different widget value fails the panel golden."""
+    image, _, _ = draw_panel(gui, SPHERE.with_values(section, **{key: value}))
+    result = compare(image, load(GOLDEN / "panel-sphere.png"), UI_MAX_DIFF_FRACTION)
+    assert not result.matches, f"{section}.{key}={value!r} did not change the panel ({result.fraction:.4%})"
+
+
+def test_panel_shows_errors_in_red(gui):
+    image, _, _ = draw_panel(gui, SPHERE, PanelStatus(error="sphere.latitudes: 999 is not valid; expected an integer in [1, 256]"))
+    r, g, b = (image[..., i].astype(int) for i in range(3))
+    assert ((r > 200) & (g < 100) & (b < 100)).sum() > 100
+
+
+def test_texture_requests_are_serviced(gui):
+    """imgui >= 1.92 asks the renderer for its font atlas; ours creates it and marks it ok."""
+    _, renderer, _ = gui
+    draw_panel(gui, SPHERE, frames=1)
+    textures = list(imgui.get_platform_io().textures)
+    assert textures and all(t.status == imgui.ImTextureStatus.ok for t in textures)
+    assert {t.tex_id for t in textures} <= set(renderer.textures)
+
+
+def test_clicking_a_checkbox_returns_an_action(gui):
+    """Mouse events through imgui's IO queue reach the generated widgets."""
+    _, _, _ = gui
+    image, panel, _ = draw_panel(gui, SPHERE)
+    (x0, y0), (x1, y1) = panel.item_rects["display.wireframe"]
+    io = imgui.get_io()
+    x, y = x0 + 8, (y0 + y1) / 2
+    got = []
+    for down in (None, True, False, None):
+        io.add_mouse_pos_event(x, y)
+        if down is not None:
+            io.add_mouse_button_event(0, down)
+        io.delta_time = 1 / 60
+        imgui.new_frame()
+        got += panel.draw(SPHERE, STATUS, float(SIZE[1]))
+        imgui.render()
+    assert [(a.kind, a.section, a.key, a.value) for a in got] == [("set", "display", "wireframe", True)]

@@ -1,0 +1,92 @@
+"""The real window under Xvfb, driven with real X input events (see window_driver.py)."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from imagecompare import compare, load
+from viewer.settings import Settings
+from xserver import Xvfb, require
+
+HERE = Path(__file__).resolve().parent
+
+
+@pytest.fixture(scope="module")
+def driven(tmp_path_factory):
+    require("xdotool")
+    server = Xvfb()
+    out = tmp_path_factory.mktemp("window")
+    try:
+        env = {**os.environ, "DISPLAY": server.display}
+        env.pop("WAYLAND_DISPLAY", None)
+        proc = subprocess.run([sys.executable, str(HERE / "window_driver.py"), str(out)], env=env,
+                              capture_output=True, text=True, timeout=300)
+    finally:
+        server.stop()
+    assert proc.returncode == 0, f"driver failed:\n{proc.stdout}\n{proc.stderr}"
+    return out, json.loads((out / "results.json").read_text())
+
+
+def test_panel_is_drawn(driven):
+    _, r = driven
+    assert r["panel_drawn"] > 10  # the panel region is not a flat color
+
+
+def test_click_on_facet_checkbox_changes_parameter_and_image(driven):
+    _, r = driven
+    assert r["normals_after_click"] == "facet"
+    assert r["click_view_change"] > 0.01
+
+
+def test_w_toggles_wireframe(driven):
+    _, r = driven
+    assert r["wireframe_after_w"] is True
+    assert r["w_view_change"] > 0.01
+
+
+def test_drag_in_view_orbits(driven):
+    _, r = driven
+    assert r["azimuth_change"] == pytest.approx(-60 * 0.4, abs=3.0)
+
+
+def test_resize_gives_frames_of_the_new_size(driven):
+    _, r = driven
+    assert r["resized_buffer"] == [800, 500] and r["resized_image"] == [800, 500]
+
+
+def test_screenshot_writes_png_and_settings_that_reproduce_it(driven, offscreen):
+    _, r = driven
+    png = Path(r["screenshot"])
+    assert png.exists() and png.with_suffix(".json").exists()
+    settings = Settings.load(png.with_suffix(".json"))
+    assert [settings.render.width, settings.render.height] == r["screenshot_view_size"]
+    assert settings.params.normals == "facet" and settings.display.wireframe
+    image, _ = offscreen.render(settings)  # what `tessera render --settings that.json` does
+    result = compare(image, load(png))
+    assert result.matches, f"{result.fraction:.2%} differ"
+
+
+def test_bad_value_is_refused_with_a_message(driven):
+    _, r = driven
+    assert r["bad_value_applied"] is False
+    assert "sphere.latitudes" in r["bad_value_error"] and "[1, 256]" in r["bad_value_error"]
+    assert r["latitudes_after_bad_value"] == 6
+
+
+def test_failing_build_keeps_last_good_scene(driven):
+    _, r = driven
+    assert "fails on purpose" in r["build_error"]
+    assert r["latitudes_after_failed_build"] == 6
+    assert r["failed_build_view_change"] < 0.001
+    assert r["red_error_pixels"] > 50
+
+
+def test_escape_quits(driven):
+    _, r = driven
+    assert r["closing_after_esc"] is True

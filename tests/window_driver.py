@@ -1,0 +1,153 @@
+"""Drives the real tessera window under an X server with real input events (xdotool).
+
+Run by tests/test_window.py in its own process (the window's GLX context and the tests' EGL
+context stay apart):  python tests/window_driver.py OUTDIR   (DISPLAY must be set)
+Writes OUTDIR/results.json and the framebuffers it read as PNGs.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import glfw
+import numpy as np
+from PIL import Image
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from geometry.errors import GeometryError  # noqa: E402
+from viewer.app import App, open_window  # noqa: E402
+from viewer.scenes.sphere import SphereScene  # noqa: E402
+from viewer.settings import Settings  # noqa: E402
+
+OUT = Path(sys.argv[1])
+results: dict = {}
+
+
+def xdo(*args: str) -> None:
+    subprocess.run(["xdotool", *args], check=True, timeout=20)
+
+
+def frames(app: App, n: int = 4) -> None:
+    app.run(frames=n)
+
+
+def settle(app: App) -> None:
+    """Frames until the 3D view has its final, multisampled image (see progressive.py)."""
+    for _ in range(200):
+        if app.view.refined:
+            return
+        frames(app, 1)
+    raise RuntimeError("the view never refined")
+
+
+def grab(app: App, name: str) -> np.ndarray:
+    settle(app)
+    w, h = app.window.buffer_size
+    app.frame()  # draw into the back buffer and read it before the swap
+    data = app.ctx.screen.read(viewport=(0, 0, w, h), components=3, alignment=1)
+    image = np.frombuffer(data, np.uint8).reshape(h, w, 3)[::-1]
+    Image.fromarray(image).save(OUT / f"{name}.png")
+    app.window.swap_buffers()
+    return image
+
+
+def view_of(app: App, image: np.ndarray) -> np.ndarray:
+    x, _, w, _ = app.view_viewport()
+    return image[:, x : x + w]
+
+
+def changed_fraction(a: np.ndarray, b: np.ndarray) -> float:
+    return float((np.abs(a.astype(int) - b.astype(int)).max(axis=-1) > 16).mean())
+
+
+def click(app: App, key: str) -> None:
+    """Move the real pointer to the middle-left of a widget (its imgui item rectangle) and click."""
+    (x0, y0), (x1, y1) = app.panel.item_rects[key]
+    wx, wy = glfw.get_window_pos(app.window._window)
+    xdo("mousemove", str(int(wx + x0 + 8)), str(int(wy + (y0 + y1) / 2)))
+    frames(app, 3)
+    xdo("mousedown", "1")
+    frames(app, 3)
+    xdo("mouseup", "1")
+    frames(app, 4)
+
+
+window = open_window((960, 640), vsync=False)
+app = App(window, Settings.default("sphere").with_values("sphere", latitudes=6, longitudes=10), OUT / "shots")
+wid = str(glfw.get_x11_window(window._window))
+frames(app, 6)
+before = grab(app, "start")
+results["panel_drawn"] = float(before[:, : int(app.view_viewport()[0])].std())
+
+# 1. click the facet-normals checkbox found from imgui's item rectangle
+click(app, "display.facet_normals")
+results["normals_after_click"] = app.settings.params.normals
+after_click = grab(app, "facet")
+results["click_view_change"] = changed_fraction(view_of(app, before), view_of(app, after_click))
+
+# 2. W toggles the wireframe (pointer over the 3D view, window focused)
+wx, wy = glfw.get_window_pos(window._window)
+xdo("mousemove", str(wx + 700), str(wy + 320))
+xdo("windowfocus", "--sync", wid)
+frames(app, 2)
+xdo("key", "w")
+frames(app, 4)
+results["wireframe_after_w"] = app.settings.display.wireframe
+after_w = grab(app, "wireframe")
+results["w_view_change"] = changed_fraction(view_of(app, after_click), view_of(app, after_w))
+
+# 3. a drag in the view orbits the camera; the panel did not take it
+azimuth = app.settings.camera.azimuth
+xdo("mousedown", "1")
+frames(app, 2)
+xdo("mousemove_relative", "--", "60", "0")
+frames(app, 3)
+xdo("mouseup", "1")
+frames(app, 2)
+results["azimuth_change"] = app.settings.camera.azimuth - azimuth
+
+# 4. resize through the X server
+xdo("windowsize", "--sync", wid, "800", "500")
+frames(app, 6)
+resized = grab(app, "resized")
+results["resized_buffer"] = list(window.buffer_size)
+results["resized_image"] = list(resized.shape[1::-1])
+
+# 5. the Screenshot button writes PNG + JSON
+click(app, "screenshot")
+results["screenshot"] = app.status.screenshot
+results["screenshot_view_size"] = list(app.view_viewport()[2:])
+
+# 6. bad input keeps the window alive and the last good scene on screen
+good = grab(app, "good")
+ok = app.set_value("sphere", "latitudes", 9999)
+frames(app, 3)
+results["bad_value_applied"] = ok
+results["bad_value_error"] = app.status.error
+results["latitudes_after_bad_value"] = app.settings.params.latitudes
+
+
+def broken(self, params):
+    raise GeometryError("sphere: this build fails on purpose (test)")
+
+
+SphereScene.build = broken
+app.set_value("sphere", "latitudes", 7)
+frames(app, 3)
+failed = grab(app, "failed-build")
+results["build_error"] = app.status.error
+results["latitudes_after_failed_build"] = app.settings.params.latitudes
+results["failed_build_view_change"] = changed_fraction(view_of(app, good), view_of(app, failed))
+panel = failed[:, : app.view_viewport()[0]].astype(int)
+results["red_error_pixels"] = int(((panel[..., 0] > 200) & (panel[..., 1] < 100) & (panel[..., 2] < 100)).sum())
+
+# 7. Esc quits
+xdo("key", "Escape")
+frames(app, 3)
+results["closing_after_esc"] = bool(window.is_closing)
+app.release()
+(OUT / "results.json").write_text(json.dumps(results, indent=2))

@@ -1,0 +1,50 @@
+"""A private Xvfb for window tests: started by the test itself, its DISPLAY handed to children."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import time
+
+
+def require(tool: str) -> str:
+    """The tool's path; in CI a missing tool fails the test, elsewhere it skips with the reason."""
+    import pytest
+
+    path = shutil.which(tool)
+    if path is None:
+        if os.environ.get("CI"):
+            pytest.fail(f"{tool} is missing in CI: .ci/run must install it")
+        pytest.skip(f"{tool} not installed (apt-get install xvfb xdotool)")
+    return path
+
+
+class Xvfb:
+    def __init__(self, width=1600, height=1000):
+        xvfb = require("Xvfb")
+        read_fd, write_fd = os.pipe()
+        self.proc = subprocess.Popen(
+            [xvfb, "-displayfd", str(write_fd), "-screen", "0", f"{width}x{height}x24", "-nolisten", "tcp"],
+            pass_fds=(write_fd,), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+        )
+        os.close(write_fd)
+        deadline = time.monotonic() + 20
+        number = b""
+        with os.fdopen(read_fd, "rb") as pipe:
+            while not number.endswith(b"\n") and time.monotonic() < deadline:
+                chunk = pipe.read(1)
+                if not chunk:
+                    break
+                number += chunk
+        if not number.strip():
+            self.stop()
+            raise RuntimeError("Xvfb did not report a display number")
+        self.display = f":{number.decode().strip()}"
+
+    def stop(self) -> None:
+        self.proc.terminate()
+        try:
+            self.proc.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()

@@ -1,0 +1,174 @@
+"""The imgui panel, generated from the parameter declarations.
+
+`Panel.draw` only reads the current settings and returns what the user asked for as actions;
+the app validates and applies them, so the panel never holds state the settings do not.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from imgui_bundle import imgui
+
+from viewer.params import Color, ParamSpec, specs
+from viewer.scenes import SCENES
+from viewer.settings import CameraParams, DisplayParams, Settings
+
+ERROR_COLOR = imgui.ImVec4(0.95, 0.25, 0.22, 1.0)
+MUTED = imgui.ImVec4(0.65, 0.67, 0.72, 1.0)
+PANEL_WIDTH = 330.0  # points; the 3D view takes the rest of the window
+BACKGROUND = (0.18, 0.18, 0.19)
+LABEL_WIDTH = 112.0  # points kept right of each widget for its label
+
+HELP = (
+    ("left drag", "orbit"),
+    ("right / middle drag", "pan"),
+    ("wheel", "zoom"),
+    ("double-click", "re-frame the scene"),
+    ("F", "facet / vertex normals"),
+    ("W", "wireframe"),
+    ("N", "normal vectors"),
+    ("1-9", "scenes"),
+    ("S", "screenshot (PNG + settings JSON)"),
+    ("R", "reset camera"),
+    ("H", "hide / show this panel"),
+    ("Esc", "quit"),
+)
+
+
+@dataclass(frozen=True)
+class Action:
+    kind: str  # "set", "scene", "screenshot", "reset_camera", "toggle_facet"
+    section: str = ""
+    key: str = ""
+    value: Any = None
+
+
+@dataclass
+class PanelStatus:
+    """What the panel shows besides the settings."""
+
+    stats: dict = field(default_factory=dict)
+    frame_ms: float = 0.0
+    renderer: str = ""
+    error: str | None = None
+    screenshot: str | None = None
+
+
+def facet_choice(settings: Settings) -> bool | None:
+    """Whether the scene shows facet normals; None when it has no facet/vertex choice."""
+    for s in specs(type(settings.params)):
+        if s.name == "normals" and s.choices and "facet" in s.choices:
+            return settings.params.normals == "facet"
+    return None
+
+
+class Panel:
+    def __init__(self):
+        # The panel's background is a scissored clear (clear_background), not imgui's blended
+        # window quad: on a software rasterizer that halves the panel's cost.
+        style = imgui.get_style()
+        style.set_color_(imgui.Col_.window_bg, imgui.ImVec4(*BACKGROUND, 0.0))
+        self.item_rects: dict[str, tuple[tuple[float, float], tuple[float, float]]] = {}
+        """Screen rectangles of the widgets drawn last frame, by 'section.key' (tests click them)."""
+
+    @staticmethod
+    def clear_background(ctx, framebuffer_size: tuple[int, int], scale: float = 1.0) -> None:
+        """Fill the panel's column of the bound framebuffer with the panel color."""
+        ctx.scissor = (0, 0, int(round(PANEL_WIDTH * scale)), framebuffer_size[1])
+        ctx.clear(*BACKGROUND, 1.0)
+        ctx.scissor = None
+
+    def draw(self, settings: Settings, status: PanelStatus, height: float) -> list[Action]:
+        actions: list[Action] = []
+        self.item_rects = {}
+        imgui.set_next_window_pos((0.0, 0.0))
+        imgui.set_next_window_size((PANEL_WIDTH, height))
+        flags = imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_resize | imgui.WindowFlags_.no_collapse
+        imgui.begin("tessera", None, flags)
+
+        imgui.push_item_width(-LABEL_WIDTH)
+        names = list(SCENES)
+        labels = [f"{i + 1}  {n}" for i, n in enumerate(names)]
+        changed, index = imgui.combo("scene", names.index(settings.scene), labels)
+        if changed:
+            actions.append(Action("scene", value=names[index]))
+        imgui.text_colored(MUTED, SCENES[settings.scene].title)
+        if status.error:
+            imgui.push_text_wrap_pos(PANEL_WIDTH - 12)
+            imgui.text_colored(ERROR_COLOR, status.error)
+            imgui.pop_text_wrap_pos()
+
+        if imgui.collapsing_header(f"{settings.scene} parameters", imgui.TreeNodeFlags_.default_open):
+            actions += self._section(settings.scene, settings.params)
+
+        if imgui.collapsing_header("display", imgui.TreeNodeFlags_.default_open):
+            facet = facet_choice(settings)
+            if facet is not None:
+                clicked, _ = imgui.checkbox("facet normals (F)", facet)
+                self._remember("display.facet_normals")
+                imgui.set_item_tooltip("Facet normals instead of smooth vertex normals")
+                if clicked:
+                    actions.append(Action("toggle_facet"))
+            actions += self._section("display", settings.display, DisplayParams)
+
+        if imgui.collapsing_header("camera"):
+            actions += self._section("camera", settings.camera, CameraParams)
+        if imgui.button("Reset camera (R)"):
+            actions.append(Action("reset_camera"))
+        imgui.same_line()
+        if imgui.button("Screenshot (S)"):
+            actions.append(Action("screenshot"))
+        self._remember("screenshot")
+        if status.screenshot:
+            imgui.text_colored(MUTED, f"saved {status.screenshot}")
+
+        if imgui.collapsing_header("stats", imgui.TreeNodeFlags_.default_open):
+            fps = 1000.0 / status.frame_ms if status.frame_ms > 0 else 0.0
+            imgui.text(f"frame {status.frame_ms:.2f} ms  ({fps:.0f} fps)")
+            for key, value in status.stats.items():
+                imgui.text(f"{key}: {value}")
+            imgui.text_colored(MUTED, status.renderer)
+
+        if imgui.collapsing_header("help"):
+            for keys, what in HELP:
+                imgui.text(f"{keys:<20} {what}")
+        imgui.pop_item_width()
+        imgui.end()
+        return actions
+
+    def _section(self, section: str, obj, cls: type | None = None) -> list[Action]:
+        actions = []
+        for spec in specs(cls or type(obj)):
+            value = getattr(obj, spec.name)
+            changed, new = _widget(spec, f"{spec.name}##{section}", value)
+            self._remember(f"{section}.{spec.name}")
+            if spec.help:
+                imgui.set_item_tooltip(spec.help)
+            if changed and new != value:
+                actions.append(Action("set", section, spec.name, new))
+        return actions
+
+    def _remember(self, key: str) -> None:
+        lo, hi = imgui.get_item_rect_min(), imgui.get_item_rect_max()
+        self.item_rects[key] = ((lo.x, lo.y), (hi.x, hi.y))
+
+
+def _widget(spec: ParamSpec, label: str, value):
+    """The widget a parameter's metadata calls for; returns (changed, new value)."""
+    if spec.type is bool:
+        return imgui.checkbox(label, value)
+    if spec.choices:
+        items = [str(c) for c in spec.choices]
+        changed, index = imgui.combo(label, spec.choices.index(value), items)
+        return changed, spec.choices[index]
+    if spec.type == Color:
+        changed, rgb = imgui.color_edit3(label, list(value))
+        return changed, tuple(float(c) for c in rgb)
+    if spec.type is int:
+        return imgui.slider_int(label, value, int(spec.min), int(spec.max))
+    if spec.type is float:
+        return imgui.slider_float(label, value, float(spec.min), float(spec.max), "%.3g")
+    imgui.text(f"{label.split('##')[0]}: {value}")
+    return False, value
