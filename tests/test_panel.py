@@ -30,10 +30,10 @@ def gui(offscreen):
     imgui.destroy_context()
 
 
-def draw_panel(gui, settings: Settings, status: PanelStatus = STATUS, frames: int = 3):
+def draw_panel(gui, settings: Settings, status: PanelStatus = STATUS, frames: int = 3, ui_scale: float = 1.0):
     """A few frames, as imgui sizes windows from the previous frame; returns image and actions."""
     ctx, renderer, target = gui
-    panel = Panel()
+    panel = Panel(ui_scale)
     for _ in range(frames):
         imgui.get_io().delta_time = 1 / 60
         imgui.new_frame()
@@ -100,3 +100,24 @@ def test_clicking_a_checkbox_returns_an_action(gui):
         got += panel.draw(SPHERE, STATUS, float(SIZE[1]))
         imgui.render()
     assert [(a.kind, a.section, a.key, a.value) for a in got] == [("set", "display", "wireframe", True)]
+
+
+def test_high_dpi_scale_doubles_panel_and_text(offscreen):
+    """A content scale of 2 (high-DPI monitor) doubles the panel width and the row height."""
+    rects = {}
+    for scale in (1.0, 2.0):
+        imgui.create_context()  # a fresh style per scale
+        imgui.get_io().set_ini_filename("")
+        imgui.get_io().display_size = (800, 1200)
+        renderer = ImguiRenderer(offscreen.ctx)
+        target = RenderTarget(offscreen.ctx, (800, 1200), 0)
+        try:
+            _, panel, _ = draw_panel((offscreen.ctx, renderer, target), SPHERE, ui_scale=scale)
+            rects[scale] = (panel.width, panel.item_rects["sphere.latitudes"])
+        finally:
+            target.release()
+            renderer.release()
+            imgui.destroy_context()
+    (w1, ((_, y0), (_, y1))), (w2, ((_, z0), (_, z1))) = rects[1.0], rects[2.0]
+    assert w2 == 2 * w1
+    assert (z1 - z0) == pytest.approx(2 * (y1 - y0), rel=0.15)

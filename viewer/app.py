@@ -22,7 +22,7 @@ from viewer.gpu import GpuMesh
 from viewer.imgui_input import ImguiInput
 from viewer.imgui_renderer import ImguiRenderer
 from viewer.offscreen import RenderTarget, save_png
-from viewer.panel import PANEL_WIDTH, Action, Panel, PanelStatus, facet_choice
+from viewer.panel import Action, Panel, PanelStatus, facet_choice
 from viewer.params import specs
 from viewer.progressive import ProgressiveView
 from viewer.renderer import Renderer
@@ -57,7 +57,7 @@ class App:
         imgui.get_io().set_ini_filename("")  # no imgui.ini in the user's folder
         self.gui = ImguiRenderer(self.ctx)
         self.input = ImguiInput()
-        self.panel = Panel()
+        self.panel = Panel(ui_scale=max(glfw.get_window_content_scale(window._window)))
         self.renderer = Renderer(self.ctx)
         self.view = ProgressiveView(self.ctx, self.renderer)
         self.status = PanelStatus(renderer=f"{self.ctx.info['GL_RENDERER']}, OpenGL {self.ctx.info['GL_VERSION']}")
@@ -158,7 +158,7 @@ class App:
     def view_viewport(self) -> tuple[int, int, int, int]:
         """The 3D view's rectangle in framebuffer pixels (right of the panel)."""
         fb_w, fb_h = self.window.buffer_size
-        left = int(round(PANEL_WIDTH * fb_w / max(self.window.size[0], 1))) if self.panel_visible else 0
+        left = int(round(self.panel.width * fb_w / max(self.window.size[0], 1))) if self.panel_visible else 0
         left = min(left, fb_w - 1)
         return left, 0, fb_w - left, fb_h
 
@@ -256,7 +256,7 @@ class App:
         w.resize_func = lambda width, height: None  # the next frame reads the new sizes
 
     def _in_view(self, x: float) -> bool:
-        return not self.panel_visible or x >= PANEL_WIDTH
+        return not self.panel_visible or x >= self.panel.width
 
     def _on_button(self, x, y, button, down) -> None:
         self.input.mouse_button(x, y, button, down)

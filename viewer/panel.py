@@ -65,18 +65,23 @@ def facet_choice(settings: Settings) -> bool | None:
 
 
 class Panel:
-    def __init__(self):
+    def __init__(self, ui_scale: float = 1.0):
+        """`ui_scale`: the monitor's content scale (2 on a high-DPI screen) for sizes and fonts."""
+        self.ui_scale = ui_scale
+        self.width = PANEL_WIDTH * ui_scale
+        style = imgui.get_style()
+        if ui_scale != 1.0:
+            style.scale_all_sizes(ui_scale)
+            style.font_scale_dpi = ui_scale
         # The panel's background is a scissored clear (clear_background), not imgui's blended
         # window quad: on a software rasterizer that halves the panel's cost.
-        style = imgui.get_style()
         style.set_color_(imgui.Col_.window_bg, imgui.ImVec4(*BACKGROUND, 0.0))
         self.item_rects: dict[str, tuple[tuple[float, float], tuple[float, float]]] = {}
         """Screen rectangles of the widgets drawn last frame, by 'section.key' (tests click them)."""
 
-    @staticmethod
-    def clear_background(ctx, framebuffer_size: tuple[int, int], scale: float = 1.0) -> None:
+    def clear_background(self, ctx, framebuffer_size: tuple[int, int], framebuffer_scale: float = 1.0) -> None:
         """Fill the panel's column of the bound framebuffer with the panel color."""
-        ctx.scissor = (0, 0, int(round(PANEL_WIDTH * scale)), framebuffer_size[1])
+        ctx.scissor = (0, 0, int(round(self.width * framebuffer_scale)), framebuffer_size[1])
         ctx.clear(*BACKGROUND, 1.0)
         ctx.scissor = None
 
@@ -84,11 +89,11 @@ class Panel:
         actions: list[Action] = []
         self.item_rects = {}
         imgui.set_next_window_pos((0.0, 0.0))
-        imgui.set_next_window_size((PANEL_WIDTH, height))
+        imgui.set_next_window_size((self.width, height))
         flags = imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_resize | imgui.WindowFlags_.no_collapse
         imgui.begin("tessera", None, flags)
 
-        imgui.push_item_width(-LABEL_WIDTH)
+        imgui.push_item_width(-LABEL_WIDTH * self.ui_scale)
         names = list(SCENES)
         labels = [f"{i + 1}  {n}" for i, n in enumerate(names)]
         changed, index = imgui.combo("scene", names.index(settings.scene), labels)
@@ -96,7 +101,7 @@ class Panel:
             actions.append(Action("scene", value=names[index]))
         imgui.text_colored(MUTED, SCENES[settings.scene].title)
         if status.error:
-            imgui.push_text_wrap_pos(PANEL_WIDTH - 12)
+            imgui.push_text_wrap_pos(self.width - 12 * self.ui_scale)
             imgui.text_colored(ERROR_COLOR, status.error)
             imgui.pop_text_wrap_pos()
 
