@@ -1,12 +1,5 @@
 // Indexed meshes drawn as triangle lists, strips or fans. With WIREFRAME defined, a geometry
 // shader adds barycentric coordinates per triangle, so the overlay works on every primitive mode.
-#include "lighting.glsl"
-
-#if defined WIREFRAME
-#define FRAG_BLOCK WireVertex
-#else
-#define FRAG_BLOCK Vertex
-#endif
 
 #if defined VERTEX_SHADER
 
@@ -24,68 +17,7 @@ void main() {
 }
 
 #elif defined GEOMETRY_SHADER
-
-layout(triangles) in;
-layout(triangle_strip, max_vertices = 3) out;
-in Vertex { vec3 pos; vec3 normal; } vin[];
-out WireVertex { vec3 pos; vec3 normal; vec3 bary; } vout;
-
-void main() {
-    for (int i = 0; i < 3; ++i) {
-        gl_Position = gl_in[i].gl_Position;
-        gl_PrimitiveID = gl_PrimitiveIDIn;
-        vout.pos = vin[i].pos;
-        vout.normal = vin[i].normal;
-        vout.bary = vec3(i == 0, i == 1, i == 2);
-        EmitVertex();
-    }
-    EndPrimitive();
-}
-
+#include "surface_wire.glsl"
 #elif defined FRAGMENT_SHADER
-
-// Variants are compiled per setting (FLAT, COLOR_MODE, WIREFRAME) rather than branched on
-// uniforms: on a software rasterizer every untaken branch still costs.
-in FRAG_BLOCK {
-    vec3 pos;
-    vec3 normal;
-#if defined WIREFRAME
-    vec3 bary;
-#endif
-} fin;
-
-uniform vec3 u_color;       // display color (sRGB-ish)
-#if COLOR_MODE == 1
-uniform int u_draw_id;      // one color per draw call: per strip / fan
-#endif
-#if defined WIREFRAME
-uniform vec3 u_wire_color;
-uniform float u_wire_width; // pixels
-#endif
-out vec4 frag_color;
-
-void main() {
-#if defined FLAT
-    // Facet normal from screen-space derivatives; the cross product always faces the viewer.
-    vec3 n = normalize(cross(dFdx(fin.pos), dFdy(fin.pos)));
-#else
-    vec3 n = normalize(fin.normal);
-    if (!gl_FrontFacing) n = -n;  // two-sided lighting for open meshes
-#endif
-#if COLOR_MODE == 1
-    vec3 albedo = id_color(u_draw_id);
-#elif COLOR_MODE == 2
-    vec3 albedo = id_color(gl_PrimitiveID);  // one color per listed triangle
-#else
-    vec3 albedo = u_color;
-#endif
-    vec3 color = to_display(shade(n, to_linear(albedo)));
-#if defined WIREFRAME
-    vec3 d = fwidth(fin.bary);
-    vec3 a = smoothstep(d * (u_wire_width - 0.5), d * (u_wire_width + 0.5), fin.bary);
-    color = mix(u_wire_color, color, min(min(a.x, a.y), a.z));
-#endif
-    frag_color = vec4(color, 1.0);
-}
-
+#include "surface_fragment.glsl"
 #endif

@@ -44,6 +44,8 @@ def shader_source(name: str) -> str:
 
 STAGES = {
     "vertex_shader": "VERTEX_SHADER",
+    "tess_control_shader": "TESS_CONTROL_SHADER",
+    "tess_evaluation_shader": "TESS_EVALUATION_SHADER",
     "geometry_shader": "GEOMETRY_SHADER",
     "fragment_shader": "FRAGMENT_SHADER",
 }
