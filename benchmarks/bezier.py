@@ -1,0 +1,146 @@
+"""Teapot tessellation per frame: all 32 bicubic patches at levels 8, 16, 32, 64.
+
+numpy pos    geometry.bezier's separable evaluation, positions only (two matrix products)
+numpy full   geometry.bezier.tessellate: positions, robust unit normals, triangle indices (cached per level)
+geomdl       geomdl 5 (pure Python B-spline library), positions only, one Surface per patch,
+             if it imports here or in --geomdl-python; its points are checked against ours
+GPU          tessellation shaders (TCS + TES over quads) at 1280x720 — filled in by the viewer side:
+             see gpu_frame_ms() below
+
+  .venv/bin/python benchmarks/bezier.py [--frames 30] [--geomdl-python /path/to/python]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
+
+from geometry.bezier import bernstein, read_bpt, stack_patches, tessellate  # noqa: E402
+
+TEAPOT = REPO / "assets" / "teapot.bpt"
+LEVELS = (8, 16, 32, 64)
+SIZE = (1280, 720)
+
+
+def _median_ms(fn, frames: int, warmup: int = 3) -> float:
+    for _ in range(warmup):
+        fn()
+    times = []
+    for _ in range(frames):
+        t = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t)
+    return float(np.median(times) * 1e3)
+
+
+def numpy_positions(c: np.ndarray, level: int) -> np.ndarray:
+    """Only the points, (P, L+1, L+1, 3): what the GPU's evaluation shader computes before shading."""
+    t = np.linspace(0.0, 1.0, level + 1)
+    bu, bv = bernstein(c.shape[2] - 1, t), bernstein(c.shape[1] - 1, t)
+    a = np.matmul(bu, c).reshape(len(c), c.shape[1], -1)
+    return np.matmul(bv, a).reshape(len(c), level + 1, level + 1, 3)
+
+
+def bench_numpy(c: np.ndarray, level: int, frames: int) -> dict:
+    return {
+        "pos_ms": _median_ms(lambda: numpy_positions(c, level), frames),
+        "full_ms": _median_ms(lambda: tessellate(c, level), frames),
+    }
+
+
+def geomdl_positions(c: np.ndarray, level: int) -> np.ndarray:
+    """The same grid with geomdl: a clamped single-span B-spline surface is the Bézier patch."""
+    from geomdl import BSpline
+
+    out = []
+    for grid in c:
+        s = BSpline.Surface()
+        s.degree_u = s.degree_v = 3
+        # geomdl's u is its slow index: our file rows (v), so its (u, v) grid is our [iv, iu] order
+        s.ctrlpts_size_u = s.ctrlpts_size_v = 4
+        s.ctrlpts = grid.reshape(-1, 3).tolist()
+        s.knotvector_u = s.knotvector_v = [0, 0, 0, 0, 1, 1, 1, 1]
+        s.sample_size = level + 1
+        s.evaluate()
+        out.append(s.evalpts)
+    return np.array(out).reshape(len(c), level + 1, level + 1, 3)
+
+
+def bench_geomdl(level: int, frames: int) -> dict:
+    c = stack_patches(read_bpt(TEAPOT))
+    times = []
+    pts = None
+    for _ in range(frames):
+        t = time.perf_counter()
+        pts = geomdl_positions(c, level)
+        times.append(time.perf_counter() - t)
+    err = float(np.abs(pts - numpy_positions(c, level)).max())
+    return {"ms": float(np.median(times) * 1e3), "max_err": err}
+
+
+def gpu_frame_ms(level: int, frames: int) -> float | None:
+    """GPU COLUMN — TO BE ADDED BY THE VIEWER/SHADERS SIDE.
+
+    Median ms per frame at SIZE of the teapot tessellated in the TCS/TES at `level`
+    (draw + finish/readback), and beside it CPU evaluation (numpy full) + upload of
+    the same triangles drawn as GL_TRIANGLES. Return None where no GL context exists.
+    """
+    return None
+
+
+def _geomdl_child(python: str, level: int, frames: int) -> dict | str:
+    cmd = [python, __file__, "--child-geomdl", str(level), "--frames", str(frames)]
+    try:
+        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    except (OSError, subprocess.TimeoutExpired) as exc:
+        return f"n/a ({exc})"[:40]
+    lines = proc.stdout.strip().splitlines()
+    if proc.returncode != 0 or not lines:
+        return "n/a (" + ((proc.stderr.strip().splitlines() or ["failed"])[-1])[:40] + ")"
+    return json.loads(lines[-1])
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--frames", type=int, default=30, help="timed repetitions for numpy (median)")
+    ap.add_argument("--geomdl-frames", type=int, default=3, help="timed repetitions for geomdl (median)")
+    ap.add_argument("--geomdl-python", default=sys.executable, help="a Python that has geomdl and numpy")
+    ap.add_argument("--no-geomdl", action="store_true")
+    ap.add_argument("--child-geomdl", type=int, help=argparse.SUPPRESS)
+    args = ap.parse_args()
+    if args.child_geomdl:
+        print(json.dumps(bench_geomdl(args.child_geomdl, args.frames)))
+        return
+
+    c = stack_patches(read_bpt(TEAPOT))
+    print(
+        f"teapot, {len(c)} bicubic patches, median ms per evaluation "
+        f"({args.frames} numpy runs, {args.geomdl_frames} geomdl)"
+    )
+    head = f"{'level':>5} {'triangles':>9} {'vertices':>8} {'numpy pos':>10} {'numpy full':>10} "
+    head += f"{'geomdl':>10} {'ratio':>8} {'max err':>8} {'GPU':>8}"
+    print(head)
+    for level in LEVELS:
+        n = bench_numpy(c, level, args.frames)
+        g = "skipped" if args.no_geomdl else _geomdl_child(args.geomdl_python, level, args.geomdl_frames)
+        gpu = gpu_frame_ms(level, args.frames)
+        tris, verts = len(c) * 2 * level**2, len(c) * (level + 1) ** 2
+        if isinstance(g, dict):
+            gcols = f"{g['ms']:>10.1f} {g['ms'] / n['pos_ms']:>7.0f}x {g['max_err']:>8.1e}"
+        else:
+            gcols = f"{g:>28}"
+        gcol = f"{gpu:>8.3f}" if gpu is not None else f"{'—':>8}"
+        print(f"{level:>5} {tris:>9} {verts:>8} {n['pos_ms']:>10.3f} {n['full_ms']:>10.3f} {gcols} {gcol}")
+
+
+if __name__ == "__main__":
+    main()
