@@ -4,8 +4,11 @@ numpy pos    geometry.bezier's separable evaluation, positions only (two matrix 
 numpy full   geometry.bezier.tessellate: positions, robust unit normals, triangle indices (cached per level)
 geomdl       geomdl 5 (pure Python B-spline library), positions only, one Surface per patch,
              if it imports here or in --geomdl-python; its points are checked against ours
-GPU          tessellation shaders (TCS + TES over quads) at 1280x720 — filled in by the viewer side:
-             see gpu_frame_ms() below
+GPU frame    the teapot scene tessellated in the shaders (TCS + TES over quads), drawn at 1280x720
+             and read back, single-sampled (as the window draws while the view moves) / MSAA 4
+CPU frame    numpy full + upload of the same triangles + the same draw and readback: the cost of a
+             frame in which the level (or a control point) changed
+CPU draw     the uploaded CPU triangles drawn again: the cost of a frame in which nothing changed
 
   .venv/bin/python benchmarks/bezier.py [--frames 30] [--geomdl-python /path/to/python]
 """
@@ -87,14 +90,35 @@ def bench_geomdl(level: int, frames: int) -> dict:
     return {"ms": float(np.median(times) * 1e3), "max_err": err}
 
 
-def gpu_frame_ms(level: int, frames: int) -> float | None:
-    """GPU COLUMN — TO BE ADDED BY THE VIEWER/SHADERS SIDE.
+def gl_frames(level: int, frames: int) -> dict | None:
+    """GPU tessellation vs CPU evaluation + upload, per frame, via the teapot scene itself."""
+    try:
+        from viewer.offscreen import OffscreenRenderer
+        from viewer.settings import Settings
+    except ImportError:
+        return None
+    r = OffscreenRenderer()
+    base = Settings.default("teapot").with_values("render", width=SIZE[0], height=SIZE[1], samples=0)
+    out = {}
+    for evaluation in ("gpu", "cpu"):
+        s = base.with_values("teapot", tess_level=level, evaluation=evaluation)
+        mesh = r.build(s)
+        out[f"{evaluation}_draw"] = _median_ms(lambda: r.draw(mesh, s), frames)
+        if evaluation == "gpu":
+            msaa = s.with_values("render", samples=min(4, r.ctx.max_samples))
+            out["gpu_msaa"] = _median_ms(lambda: r.draw(mesh, msaa), frames)
+        mesh.release()
 
-    Median ms per frame at SIZE of the teapot tessellated in the TCS/TES at `level`
-    (draw + finish/readback), and beside it CPU evaluation (numpy full) + upload of
-    the same triangles drawn as GL_TRIANGLES. Return None where no GL context exists.
-    """
-    return None
+    cpu = base.with_values("teapot", tess_level=level, evaluation="cpu")
+
+    def rebuild_and_draw():
+        m = r.build(cpu)  # numpy evaluation + upload
+        r.draw(m, cpu)
+        m.release()
+
+    out["cpu_frame"] = _median_ms(rebuild_and_draw, frames)
+    r.release()
+    return out
 
 
 def _geomdl_child(python: str, level: int, frames: int) -> dict | str:
@@ -127,19 +151,26 @@ def main() -> None:
         f"({args.frames} numpy runs, {args.geomdl_frames} geomdl)"
     )
     head = f"{'level':>5} {'triangles':>9} {'vertices':>8} {'numpy pos':>10} {'numpy full':>10} "
-    head += f"{'geomdl':>10} {'ratio':>8} {'max err':>8} {'GPU':>8}"
+    head += f"{'geomdl':>10} {'ratio':>8} {'max err':>8}"
     print(head)
+    gl_rows = {}
     for level in LEVELS:
         n = bench_numpy(c, level, args.frames)
         g = "skipped" if args.no_geomdl else _geomdl_child(args.geomdl_python, level, args.geomdl_frames)
-        gpu = gpu_frame_ms(level, args.frames)
+        gl_rows[level] = gl_frames(level, args.frames)
         tris, verts = len(c) * 2 * level**2, len(c) * (level + 1) ** 2
         if isinstance(g, dict):
             gcols = f"{g['ms']:>10.1f} {g['ms'] / n['pos_ms']:>7.0f}x {g['max_err']:>8.1e}"
         else:
             gcols = f"{g:>28}"
-        gcol = f"{gpu:>8.3f}" if gpu is not None else f"{'—':>8}"
-        print(f"{level:>5} {tris:>9} {verts:>8} {n['pos_ms']:>10.3f} {n['full_ms']:>10.3f} {gcols} {gcol}")
+        print(f"{level:>5} {tris:>9} {verts:>8} {n['pos_ms']:>10.3f} {n['full_ms']:>10.3f} {gcols}")
+    if all(v is not None for v in gl_rows.values()):
+        print(f"\nper frame at {SIZE[0]}x{SIZE[1]}, draw + readback (ms)")
+        print(f"{'level':>5} {'GPU frame':>10} {'GPU MSAA4':>10} {'CPU frame':>10} {'CPU draw':>10}  faster when the level changes")
+        for level, row in gl_rows.items():
+            winner = "GPU" if row["gpu_draw"] < row["cpu_frame"] else "CPU"
+            print(f"{level:>5} {row['gpu_draw']:>10.2f} {row['gpu_msaa']:>10.2f} {row['cpu_frame']:>10.2f} "
+                  f"{row['cpu_draw']:>10.2f}  {winner} ({row['cpu_frame'] / row['gpu_draw']:.2f}x)")
 
 
 if __name__ == "__main__":

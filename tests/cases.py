@@ -34,6 +34,8 @@ class Case:
 
 
 SPHERE_COARSE = {"latitudes": 8, "longitudes": 16}
+PIECEWISE = ((-2.0, 0.0), (-1.6, 1.0), (-0.8, 1.0), (-0.4, 0.0), (0.0, -1.0), (0.8, -1.0), (1.2, 0.0),
+             (1.6, 1.0), (2.2, 0.6), (2.4, -0.4))
 
 CASES = {
     "tetrahedron": Case("shapes", {"shapes": {"shape": "tetrahedron"}, "camera": {"azimuth": -90.0, "elevation": 50.0}},
@@ -52,6 +54,22 @@ CASES = {
     "sphere-vertex": Case("sphere", {"sphere": {**SPHERE_COARSE, "normals": "vertex"}}, twin={"sphere": {"normals": "facet"}}),
     "sphere-wireframe": Case("sphere", {"sphere": SPHERE_COARSE, "display": {"wireframe": True}},
                              twin={"sphere": {"longitudes": 17}}),
+    "teapot-level-2": Case("teapot", {"teapot": {"tess_level": 2}}, twin={"teapot": {"tess_level": 8}}),
+    "teapot-level-8": Case("teapot", {"teapot": {"tess_level": 8}}, twin={"teapot": {"tess_level": 2}}),
+    "teapot-level-32": Case("teapot", {"teapot": {"tess_level": 32}}, twin={"teapot": {"tess_level": 3}}),
+    "teapot-facet": Case("teapot", {"teapot": {"tess_level": 3, "normals": "facet"}},
+                         twin={"teapot": {"normals": "vertex"}}),
+    "teapot-control-net": Case("teapot", {"teapot": {"tess_level": 10, "control_net": True}},
+                               twin={"teapot": {"control_net": False}}),
+    "teapot-isolines": Case("teapot", {"teapot": {"tess_level": 10, "isolines": 5}}, twin={"teapot": {"isolines": 0}}),
+    "patch": Case("patch", {}, twin={"patch": {"control_net": False}}),
+    "curve-construction": Case("curve", {"curve": {"t": 0.5}}, twin={"curve": {"t": 0.3}}),
+    "curve-few-samples": Case("curve", {"curve": {"samples": 4, "sample_points": True, "construction": False}},
+                              twin={"curve": {"samples": 64}}),
+    "curve-piecewise": Case("curve", {"curve": {"kind": "piecewise", "points": PIECEWISE, "t": 0.45}},
+                            twin={"curve": {"t": 0.8}}),
+    "curve-circle": Case("curve", {"curve": {"kind": "rational", "preset": "circle", "construction": False}},
+                         twin={"curve": {"preset": "circle-2"}}),
     "sphere-normal-vectors": Case("sphere", {"sphere": SPHERE_COARSE, "display": {"normal_vectors": True, "normal_length": 0.2}},
                                   twin={"display": {"normal_vectors": False}}),
 }

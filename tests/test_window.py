@@ -90,3 +90,11 @@ def test_failing_build_keeps_last_good_scene(driven):
 def test_escape_quits(driven):
     _, r = driven
     assert r["closing_after_esc"] is True
+
+
+def test_curve_points_are_dragged_in_the_view_and_added_from_the_panel(driven):
+    _, r = driven
+    assert r["scene_after_3"] == "curve"
+    assert r["moved_points"] == [2]  # only the grabbed point, and the camera stayed put
+    assert r["moved_on_screen"] == pytest.approx([30, 20], abs=2.5)
+    assert r["points_after_add"] == 6

@@ -145,7 +145,32 @@ results["failed_build_view_change"] = changed_fraction(view_of(app, good), view_
 panel = failed[:, : app.view_viewport()[0]].astype(int)
 results["red_error_pixels"] = int(((panel[..., 0] > 200) & (panel[..., 1] < 100) & (panel[..., 2] < 100)).sum())
 
-# 7. Esc quits
+# 7. the curve editor: key 3 selects it; a control point is dragged with the real pointer
+xdo("mousemove", str(wx + 700), str(wy + 300))
+xdo("key", "3")
+frames(app, 4)
+results["scene_after_3"] = app.settings.scene
+before_points = app.settings.params.points
+sx, sy = app._screen_of(np.array(before_points))[2]
+wx, wy = glfw.get_window_pos(window._window)
+xdo("mousemove", str(int(wx + sx)), str(int(wy + sy)))
+frames(app, 2)
+xdo("mousedown", "1")
+frames(app, 2)
+xdo("mousemove_relative", "--", "30", "20")
+frames(app, 3)
+xdo("mouseup", "1")
+frames(app, 3)
+after_points = app.settings.params.points
+moved = np.array(after_points) - np.array(before_points)
+results["moved_points"] = [int(i) for i in np.flatnonzero(np.abs(moved).sum(axis=1) > 1e-9)]
+results["moved_on_screen"] = (app._screen_of(np.array(after_points))[2] - (sx, sy)).tolist()
+results["camera_after_point_drag"] = [app.settings.camera.azimuth, app.settings.camera.pan_x]
+click(app, "curve.add_point")
+results["points_after_add"] = len(app.settings.params.points)
+grab(app, "curve")
+
+# 8. Esc quits
 xdo("key", "Escape")
 frames(app, 3)
 results["closing_after_esc"] = bool(window.is_closing)

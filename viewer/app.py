@@ -13,10 +13,11 @@ from datetime import datetime
 from pathlib import Path
 
 import glfw
+import numpy as np
 from imgui_bundle import imgui
 
 from geometry.errors import GeometryError
-from viewer import orbit
+from viewer import camera, orbit
 from viewer.errors import SettingsError, TesseraError
 from viewer.gpu import GpuMesh
 from viewer.imgui_input import ImguiInput
@@ -69,6 +70,7 @@ class App:
         self.mesh: GpuMesh | None = None
         self._meshes: OrderedDict[tuple, GpuMesh] = OrderedDict()
         self._drag_button: int | None = None
+        self._drag_handle: int | None = None
         self._last_click = (0.0, 0.0, 0.0)
         self._frame_ms = 0.0
         self._last_time = time.perf_counter()
@@ -202,6 +204,26 @@ class App:
             self.reset_camera()
         elif action.kind == "screenshot":
             self.screenshot()
+        elif action.kind in ("add_point", "remove_point"):
+            self.edit_scene(getattr(SCENES[self.settings.scene], action.kind))
+
+    def edit_scene(self, edit) -> None:
+        """Apply a scene's own edit (add / remove / move a point) to its parameters, validated."""
+        try:
+            params = edit(self.settings.params)
+        except (TesseraError, GeometryError) as exc:
+            self.status.error = str(exc)
+            return
+        values = {f.name: getattr(params, f.name) for f in dataclasses.fields(params)}
+        changed = {k: v for k, v in values.items() if v != getattr(self.settings.params, k)}
+        if changed:
+            try:
+                self.settings = self.settings.with_values(self.settings.scene, **changed)
+            except SettingsError as exc:
+                self.status.error = str(exc)
+                return
+            self.scene_params[self.settings.scene] = self.settings.params
+            self.status.error = None
 
     def screenshot(self) -> Path | None:
         """The 3D view at its on-screen size as PNG, with the settings JSON that reproduces it."""
@@ -266,7 +288,8 @@ class App:
         if imgui.get_io().want_capture_mouse or not self._in_view(x):
             return
         self._drag_button = button
-        if button == 1:
+        self._drag_handle = self._pick_handle(x, y) if button == 1 else None
+        if button == 1 and self._drag_handle is None:
             t0, x0, y0 = self._last_click
             now = time.perf_counter()
             if now - t0 < DOUBLE_CLICK_S and abs(x - x0) < 4 and abs(y - y0) < 4:
@@ -276,10 +299,45 @@ class App:
 
     def _on_drag(self, x, y, dx, dy) -> None:
         self.input.mouse_position(x, y)
-        if self._drag_button == 1:
+        if self._drag_button == 1 and self._drag_handle is not None:
+            index, xy = self._drag_handle, self._world_of(x, y)
+            self.edit_scene(lambda p: SCENES[self.settings.scene].move_handle(p, index, xy))
+        elif self._drag_button == 1 and not (self.mesh and self.mesh.view_2d):
             self._set_camera(orbit.orbit(self.settings.camera, dx, dy))
-        elif self._drag_button in (2, 3):
+        elif self._drag_button in (2, 3) or (self._drag_button == 1 and self.mesh and self.mesh.view_2d):
             self._set_camera(orbit.pan(self.settings.camera, dx, dy, self.window.size[1]))
+
+    # -- 2D editing: window points <-> the plane of a 2D scene ----------------------------
+
+    def _view_transform(self):
+        """(matrix world->NDC, view rect in window points) of the 2D view."""
+        x0, _, w, h = self.view_viewport()
+        view, proj = camera.matrices_2d(self.settings.camera, self.mesh.center, self.mesh.radius, w / h)
+        scale = self.window.buffer_size[0] / max(self.window.size[0], 1)
+        return view.astype(np.float64) @ proj.astype(np.float64), (x0 / scale, w / scale, h / scale)
+
+    def _screen_of(self, points: np.ndarray) -> np.ndarray:
+        m, (left, w, h) = self._view_transform()
+        ndc = np.column_stack([points, np.zeros(len(points)), np.ones(len(points))]) @ m
+        return np.column_stack([left + (ndc[:, 0] + 1) / 2 * w, (1 - ndc[:, 1]) / 2 * h])
+
+    def _world_of(self, x: float, y: float) -> tuple[float, float]:
+        m, (left, w, h) = self._view_transform()
+        ndc = np.array([(x - left) / w * 2 - 1, 1 - y / h * 2, 0.0, 1.0])
+        world = ndc @ np.linalg.inv(m)
+        return float(world[0] / world[3]), float(world[1] / world[3])
+
+    def _pick_handle(self, x: float, y: float, radius: float = 10.0) -> int | None:
+        """The draggable point of a 2D scene under the cursor (within `radius` points), if any."""
+        scene = SCENES[self.settings.scene]
+        if self.mesh is None or not self.mesh.view_2d or not hasattr(scene, "handles"):
+            return None
+        handles = scene.handles(self.settings.params)
+        if not len(handles):
+            return None
+        d = np.linalg.norm(self._screen_of(handles) - (x, y), axis=1)
+        i = int(np.argmin(d))
+        return i if d[i] <= radius * self.panel.ui_scale else None
 
     def _on_scroll(self, dx, dy) -> None:
         self.input.scroll(dx, dy)

@@ -40,3 +40,15 @@ def matrices(cam: CameraParams, center, radius: float, aspect: float) -> tuple[n
     fov = cam.fov if aspect >= 1 else math.degrees(2 * math.atan(math.tan(math.radians(cam.fov) / 2) / aspect))
     proj = matrix44.create_perspective_projection(fov, aspect, near, far, dtype=np.float32)
     return view, proj
+
+
+def matrices_2d(cam: CameraParams, center, radius: float, aspect: float) -> tuple[np.ndarray, np.ndarray]:
+    """(view, proj) for the 2D view: orthographic, looking down -z at the xy plane. Pan and
+    distance (zoom) work as in 3D; the angles and field of view do not apply."""
+    target = np.asarray(center, dtype=np.float64) + radius * np.array([cam.pan_x, cam.pan_y, 0.0])
+    view = matrix44.create_from_translation(-target, dtype=np.float32)
+    half_h = 1.1 * radius * cam.distance * (1.0 if aspect >= 1 else 1.0 / aspect)
+    half_w = half_h * aspect
+    proj = matrix44.create_orthogonal_projection(-half_w, half_w, -half_h, half_h, -radius - 1.0, radius + 1.0,
+                                                 dtype=np.float32)
+    return view, proj

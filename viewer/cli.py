@@ -105,9 +105,12 @@ def cmd_render(args) -> int:
     out = Path(args.out or f"{settings.scene}.png")
     _check_writable(out)
     renderer = OffscreenRenderer(_backend(args))
-    t0 = time.perf_counter()
-    image, stats = renderer.render(settings)
-    ms = (time.perf_counter() - t0) * 1e3
+    try:
+        t0 = time.perf_counter()
+        image, stats = renderer.render(settings)
+        ms = (time.perf_counter() - t0) * 1e3
+    finally:
+        renderer.release()
     save_png(image, out)
     if not args.no_settings:
         settings.save(out.with_suffix(".json"))
@@ -130,8 +133,7 @@ def cmd_scenes(args) -> int:
     def show(section: str, cls: type) -> None:
         for s in specs(cls):
             valid = s.describe_valid()
-            default = ",".join(f"{c:g}" for c in s.default) if isinstance(s.default, tuple) else s.default
-            print(f"    {section}.{s.name} = {default!s:<10} {valid}. {s.help}")
+            print(f"    {section}.{s.name} = {_format_value(s.default):<10} {valid}. {s.help}")
 
     for name, scene in SCENES.items():
         print(f"{name}: {scene.title}   presets: {', '.join(scene.presets)}")
@@ -140,6 +142,15 @@ def cmd_scenes(args) -> int:
     for name, cls in SHARED.items():
         show(name, cls)
     return 0
+
+
+def _format_value(value, limit: int = 40) -> str:
+    """A value as --set takes it: numbers "a,b,c", points "x,y; x,y" (shortened when long)."""
+    if isinstance(value, tuple):
+        text = "; ".join(",".join(f"{c:g}" for c in v) for v in value) if value and isinstance(value[0], tuple) \
+            else ",".join(f"{c:g}" for c in value)
+        return text if len(text) <= limit else text[: limit - 3] + "..."
+    return str(value)
 
 
 def cmd_info(args) -> int:

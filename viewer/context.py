@@ -57,7 +57,10 @@ class _OSMesaLoader:
         if not self._ctx:
             raise ContextError(f"OSMesa: could not create an OpenGL {major}.{minor} core context")
         self._buffer = (ctypes.c_ubyte * 4)()  # must outlive the context
-        if not lib.OSMesaMakeCurrent(self._ctx, self._buffer, _GL_UNSIGNED_BYTE, 1, 1):
+        self.make_current()
+
+    def make_current(self) -> None:
+        if not self._lib.OSMesaMakeCurrent(self._ctx, self._buffer, _GL_UNSIGNED_BYTE, 1, 1):
             raise ContextError("OSMesa: OSMesaMakeCurrent failed")
 
     def load_opengl_function(self, name: str) -> int:
@@ -68,7 +71,8 @@ class _OSMesaLoader:
             self._lib.OSMesaDestroyContext(self._ctx)
             self._ctx = None
 
-    def __enter__(self):
+    def __enter__(self):  # moderngl's `with ctx:` makes the context current through this
+        self.make_current()
         return self
 
     def __exit__(self, *exc):
@@ -79,6 +83,12 @@ def _create(backend: str) -> moderngl.Context:
     if backend == "egl":
         return moderngl.create_context(standalone=True, backend="egl", require=MIN_GL)
     return moderngl.create_context(standalone=True, require=MIN_GL, context=_OSMesaLoader())
+
+
+def activate(ctx: moderngl.Context) -> None:
+    """Make `ctx` current. moderngl's `with ctx:` does this on entry but unbinds every context
+    on exit (glcontext's EGL backend), so we enter and never exit."""
+    ctx.__enter__()
 
 
 def requested_backend(backend: str | None = None) -> str:

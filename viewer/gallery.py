@@ -39,14 +39,17 @@ def contact_sheet(images: list[tuple[str, np.ndarray]], columns: int = 4, label_
 def render_gallery(out: Path, adjust: Callable[[Settings], Settings] = lambda s: s, backend: str | None = None) -> list[Path]:
     renderer = OffscreenRenderer(backend)
     written, shots = [], []
-    for scene, preset in all_presets():
-        settings = adjust(preset_settings(scene, preset))
-        image, _ = renderer.render(settings)
-        path = save_png(image, out / f"{scene}-{preset}.png")
-        settings.save(path.with_suffix(".json"))
-        written.append(path)
-        shots.append((f"{scene}: {preset}", image))
-        print(f"  {path}")
+    try:
+        for scene, preset in all_presets():
+            settings = adjust(preset_settings(scene, preset))
+            image, _ = renderer.render(settings)
+            path = save_png(image, out / f"{scene}-{preset}.png")
+            settings.save(path.with_suffix(".json"))
+            written.append(path)
+            shots.append((f"{scene}: {preset}", image))
+            print(f"  {path}")
+    finally:
+        renderer.release()
     sheet = out / "gallery.png"
     contact_sheet(shots).save(sheet)
     written.append(sheet)

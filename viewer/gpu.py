@@ -1,4 +1,5 @@
-"""GPU buffers for a scene: interleaved float32 positions+normals (VBO), uint32 indices (IBO)."""
+"""GPU buffers for a scene: interleaved float32 positions+normals (VBO) and uint32 indices (IBO)
+for the triangle mesh, control points for GPU patches and curves, vertices for overlays."""
 
 from __future__ import annotations
 
@@ -7,12 +8,16 @@ from dataclasses import dataclass
 import moderngl
 import numpy as np
 
-from viewer.scenes.base import SceneGeometry
+from viewer.scenes.base import CURVE_MAX_POINTS, GpuCurve, Lines, SceneGeometry
 
 GL_MODES = {
     "triangles": moderngl.TRIANGLES,
     "triangle_strip": moderngl.TRIANGLE_STRIP,
     "triangle_fan": moderngl.TRIANGLE_FAN,
+    "lines": moderngl.LINES,
+    "line_strip": moderngl.LINE_STRIP,
+    "line_loop": moderngl.LINE_LOOP,
+    "points": moderngl.POINTS,
 }
 
 
@@ -23,49 +28,111 @@ class DrawRange:
     count: int
 
 
+class _Vaos:
+    """One VAO per (program, buffer set): attribute layouts depend on what the program reads."""
+
+    def __init__(self, ctx):
+        self.ctx, self._vaos = ctx, {}
+
+    def get(self, program, key, make):
+        k = (program.glo, key)
+        if k not in self._vaos:
+            self._vaos[k] = make()
+        return self._vaos[k]
+
+    def release(self):
+        for vao in self._vaos.values():
+            vao.release()
+        self._vaos.clear()
+
+
 class GpuMesh:
-    """A scene's geometry on the GPU: one VBO, one IBO, one VAO per program, one range per draw call."""
+    """A scene's geometry on the GPU: mesh VBO/IBO with one range per draw call, GPU patches,
+    GPU curves and overlay lines."""
 
     def __init__(self, ctx: moderngl.Context, geometry: SceneGeometry):
-        positions = np.asarray(geometry.positions, dtype=np.float32)
-        normals = np.asarray(geometry.normals, dtype=np.float32)
         self.ctx = ctx
-        self.vbo = ctx.buffer(np.hstack([positions, normals]).tobytes())
+        self._vaos = _Vaos(ctx)
+        positions = np.asarray(geometry.positions, dtype=np.float32).reshape(-1, 3)
+        normals = np.asarray(geometry.normals, dtype=np.float32).reshape(-1, 3)
+        self.vbo = ctx.buffer(np.hstack([positions, normals]).tobytes()) if len(positions) else None
         indices = [d.indices for d in geometry.draws]
-        self.ibo = ctx.buffer(np.concatenate(indices).astype(np.uint32).tobytes() if indices else b"\0" * 4)
+        self.ibo = ctx.buffer(np.concatenate(indices).astype(np.uint32).tobytes()) if indices else None
         starts = np.cumsum([0] + [len(i) for i in indices])
         self.ranges = [DrawRange(GL_MODES[d.mode], int(s), len(d.indices)) for d, s in zip(geometry.draws, starts)]
         self.center, self.radius = geometry.bounding_sphere()
         self.flat = geometry.flat
+        self.view_2d = geometry.view_2d
         self.per_triangle_ids = all(d.mode == "triangles" for d in geometry.draws)
+
+        self.patches = geometry.patches
+        self.patch_vbo = None
+        if self.patches is not None:
+            control = np.asarray(self.patches.control, dtype=np.float32).reshape(-1, 3)
+            self.patch_vbo = ctx.buffer(control.tobytes())
+        self.lines = [(line, ctx.buffer(line.positions.astype(np.float32).tobytes())) for line in geometry.lines]
+        self.curves = [(curve, self._curve_block(curve)) for curve in geometry.curves]
+
         self.stats = {
             "vertices": len(positions),
             "indices": int(starts[-1]),
             "triangles": geometry.n_triangles,
-            "draw calls": len(self.ranges),
+            "draw calls": len(self.ranges) + (1 if self.patches is not None else 0),
             **geometry.info,
         }
-        self._vaos: dict[int, moderngl.VertexArray] = {}
+
+    def _curve_block(self, curve: GpuCurve) -> moderngl.Buffer:
+        control = np.asarray(curve.control, dtype=np.float32).reshape(-1, 4)
+        if not 1 <= len(control) <= CURVE_MAX_POINTS:
+            raise ValueError(f"a GPU curve takes 1 to {CURVE_MAX_POINTS} control points, got {len(control)}")
+        block = np.zeros((CURVE_MAX_POINTS, 4), np.float32)
+        block[: len(control)] = control
+        return self.ctx.buffer(block.tobytes())
+
+    # -- triangle mesh -------------------------------------------------------------------
 
     def vao(self, program: moderngl.Program) -> moderngl.VertexArray:
-        key = program.glo
-        if key not in self._vaos:
+        def make():
             # A variant that never reads the normal (facet shading) has it optimised away: skip it.
-            layout = (self.vbo, "3f 3f", "in_position", "in_normal") if "in_normal" in program else (self.vbo, "3f 3x4", "in_position")
-            self._vaos[key] = self.ctx.vertex_array(program, [layout], index_buffer=self.ibo, index_element_size=4)
-        return self._vaos[key]
+            if "in_normal" in program:
+                layout = (self.vbo, "3f 3f", "in_position", "in_normal")
+            else:
+                layout = (self.vbo, "3f 3x4", "in_position")
+            return self.ctx.vertex_array(program, [layout], index_buffer=self.ibo, index_element_size=4)
+
+        return self._vaos.get(program, "mesh", make)
 
     def draw(self, program: moderngl.Program, draw_id=None) -> None:
         """One GL draw call per range; `draw_id` (a uniform) is set to the range's number when given."""
+        if not self.ranges:
+            return
         vao = self.vao(program)
         for i, r in enumerate(self.ranges):
             if draw_id is not None:
                 draw_id.value = i
             vao.render(r.mode, vertices=r.count, first=r.first)
 
+    # -- GPU patches, curves, overlays ---------------------------------------------------
+
+    def draw_patches(self, program: moderngl.Program) -> None:
+        vao = self._vaos.get(program, "patches", lambda: self.ctx.vertex_array(program, [(self.patch_vbo, "3f", "in_position")]))
+        self.ctx.patch_vertices = 16
+        vao.render(moderngl.PATCHES)
+
+    def draw_lines(self, program: moderngl.Program, line: Lines, buffer: moderngl.Buffer) -> None:
+        vao = self._vaos.get(program, id(buffer), lambda: self.ctx.vertex_array(program, [(buffer, "3f", "in_position")]))
+        vao.render(GL_MODES[line.mode])
+
+    def draw_curve(self, program: moderngl.Program, curve: GpuCurve, block: moderngl.Buffer, mode: int) -> None:
+        vao = self._vaos.get(program, "curve", lambda: self.ctx.vertex_array(program, []))
+        block.bind_to_uniform_block(0)
+        program["Control"].binding = 0
+        program["u_count"].value = len(curve.control)
+        program["u_samples"].value = curve.samples
+        vao.render(mode, vertices=curve.samples)
+
     def release(self) -> None:
-        for vao in self._vaos.values():
-            vao.release()
-        self._vaos.clear()
-        self.vbo.release()
-        self.ibo.release()
+        self._vaos.release()
+        for buf in [self.vbo, self.ibo, self.patch_vbo, *(b for _, b in self.lines), *(b for _, b in self.curves)]:
+            if buf is not None:
+                buf.release()

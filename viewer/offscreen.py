@@ -8,7 +8,7 @@ import moderngl
 import numpy as np
 from PIL import Image
 
-from viewer.context import create_context
+from viewer.context import activate, create_context
 from viewer.errors import SettingsError, TesseraError
 from viewer.gpu import GpuMesh
 from viewer.renderer import Renderer
@@ -51,7 +51,10 @@ class RenderTarget:
 
 
 class OffscreenRenderer:
-    """Owns a standalone context; renders Settings to images. Reuses programs and framebuffers."""
+    """Owns a standalone context; renders Settings to images. Reuses programs and framebuffers.
+
+    Every method makes its context current first: a process may hold several contexts (tests,
+    a CLI call inside a test), and GL calls go to whichever is current."""
 
     def __init__(self, backend: str | None = None, ctx: moderngl.Context | None = None):
         if ctx is None:
@@ -73,10 +76,12 @@ class OffscreenRenderer:
 
     def build(self, settings: Settings) -> GpuMesh:
         geometry = get_scene(settings.scene)().build(settings.params)
+        activate(self.ctx)
         return GpuMesh(self.ctx, geometry)
 
     def draw(self, mesh: GpuMesh, settings: Settings) -> np.ndarray:
         r = settings.render
+        activate(self.ctx)
         target = self.target((r.width, r.height), r.samples)
         target.fbo.use()
         self.renderer.draw(mesh, settings.display, settings.camera, (0, 0, *target.size))
@@ -87,9 +92,11 @@ class OffscreenRenderer:
         try:
             return self.draw(mesh, settings), mesh.stats
         finally:
+            activate(self.ctx)
             mesh.release()
 
     def release(self) -> None:
+        activate(self.ctx)
         if self._target is not None:
             self._target.release()
         self.ctx.release()

@@ -11,7 +11,7 @@ from typing import Any
 
 from imgui_bundle import imgui
 
-from viewer.params import Color, ParamSpec, specs
+from viewer.params import Color, Numbers, ParamSpec, Points2D, specs
 from viewer.scenes import SCENES
 from viewer.settings import CameraParams, DisplayParams, Settings
 
@@ -107,6 +107,15 @@ class Panel:
 
         if imgui.collapsing_header(f"{settings.scene} parameters", imgui.TreeNodeFlags_.default_open):
             actions += self._section(settings.scene, settings.params)
+            scene = SCENES[settings.scene]
+            if hasattr(scene, "add_point"):
+                if imgui.button("add point"):
+                    actions.append(Action("add_point"))
+                self._remember(f"{settings.scene}.add_point")
+                imgui.same_line()
+                if imgui.button("remove point"):
+                    actions.append(Action("remove_point"))
+                imgui.text_colored(MUTED, "drag the points in the view")
 
         if imgui.collapsing_header("display", imgui.TreeNodeFlags_.default_open):
             facet = facet_choice(settings)
@@ -147,7 +156,10 @@ class Panel:
         actions = []
         for spec in specs(cls or type(obj)):
             value = getattr(obj, spec.name)
-            changed, new = _widget(spec, f"{spec.name}##{section}", value)
+            if spec.is_list:
+                changed, new = _list_widget(spec, section, value)
+            else:
+                changed, new = _widget(spec, f"{spec.name}##{section}", value)
             self._remember(f"{section}.{spec.name}")
             if spec.help:
                 imgui.set_item_tooltip(spec.help)
@@ -158,6 +170,25 @@ class Panel:
     def _remember(self, key: str) -> None:
         lo, hi = imgui.get_item_rect_min(), imgui.get_item_rect_max()
         self.item_rects[key] = ((lo.x, lo.y), (hi.x, hi.y))
+
+
+def _list_widget(spec: ParamSpec, section: str, value: tuple):
+    """A collapsible list: one slider per number, or one x, y pair per point."""
+    opened = imgui.tree_node(f"{section}.{spec.name}", f"{spec.name} ({len(value)})")
+    if not opened:
+        return False, value
+    changed, new = False, list(value)
+    lo, hi = float(spec.min), float(spec.max)
+    for i, item in enumerate(value):
+        if spec.type == Numbers:
+            c, v = imgui.slider_float(f"[{i}]##{section}.{spec.name}", item, lo, hi, "%.3g")
+        else:
+            c, xy = imgui.drag_float2(f"[{i}]##{section}.{spec.name}", list(item), 0.01, lo, hi, "%.3f")
+            v = (float(xy[0]), float(xy[1]))
+        if c:
+            changed, new[i] = True, v
+    imgui.tree_pop()
+    return changed, tuple(new)
 
 
 def _widget(spec: ParamSpec, label: str, value):

@@ -19,16 +19,24 @@ from viewer.errors import SettingsError
 Color = tuple[float, float, float]
 """An RGB color with channels in [0, 1]; written as "#rrggbb" or "r,g,b" on the command line."""
 
+Numbers = tuple[float, ...]
+"""A list of numbers, each in [min, max]; "a,b,c" on the command line (e.g. per-point weights)."""
+
+Points2D = tuple[tuple[float, float], ...]
+"""A list of 2D points, coordinates in [min, max]; "x,y; x,y; ..." on the command line."""
+
 _TRUE = {"true", "1", "yes", "on"}
 _FALSE = {"false", "0", "no", "off"}
 
 
-def param(default, *, min=None, max=None, step=None, choices=None, help: str = ""):
-    """A dataclass field carrying the metadata the panel, CLI and validation need."""
-    meta = {"min": min, "max": max, "step": step, "choices": tuple(choices) if choices else None, "help": help}
+def param(default, *, min=None, max=None, step=None, choices=None, length=None, help: str = ""):
+    """A dataclass field carrying the metadata the panel, CLI and validation need.
+
+    `length` = (shortest, longest) for list types (Numbers, Points2D)."""
+    meta = {"min": min, "max": max, "step": step, "choices": tuple(choices) if choices else None,
+            "length": length, "help": help}
     if isinstance(default, (list, tuple)):
-        value = tuple(default)
-        return field(default_factory=lambda: value, metadata=meta)
+        default = tuple(tuple(v) if isinstance(v, (list, tuple)) else v for v in default)
     return field(default=default, metadata=meta)
 
 
@@ -42,8 +50,17 @@ class ParamSpec:
     step: float | None
     choices: tuple | None
     help: str
+    length: tuple[int, int] | None = None
+
+    @property
+    def is_list(self) -> bool:
+        return self.type == Numbers or self.type == Points2D
 
     def describe_valid(self) -> str:
+        if self.is_list:
+            lo, hi = self.length or (0, 10**6)
+            what = "numbers" if self.type == Numbers else 'points "x,y; x,y; ..."'
+            return f"{lo} to {hi} {what} with values in [{_fmt(self.min)}, {_fmt(self.max)}]"
         if self.choices:
             return "one of " + ", ".join(map(str, self.choices))
         if self.type is bool:
@@ -70,6 +87,10 @@ class ParamSpec:
                 value = float(t)
             elif self.type == Color:
                 value = _parse_color(t)
+            elif self.type == Numbers:
+                value = tuple(float(p) for p in t.split(",")) if t else ()
+            elif self.type == Points2D:
+                value = tuple(tuple(float(c) for c in p.split(",")) for p in t.split(";") if p.strip())
             else:
                 value = t
         except ValueError:
@@ -98,6 +119,8 @@ class ParamSpec:
             if not all(isinstance(c, (int, float)) and not isinstance(c, bool) and 0 <= c <= 1 for c in value):
                 raise bad
             value = tuple(float(c) for c in value)
+        elif self.is_list:
+            return self._check_list(value, bad)
         elif not isinstance(value, str):
             raise bad
         if self.choices and value not in self.choices:
@@ -105,6 +128,26 @@ class ParamSpec:
         if self.min is not None and value < self.min or self.max is not None and value > self.max:
             raise bad
         return value
+
+    def _check_list(self, value: Any, bad: SettingsError) -> tuple:
+        if not isinstance(value, (list, tuple)):
+            raise bad
+        lo, hi = self.length or (0, 10**6)
+        if not lo <= len(value) <= hi:
+            raise bad
+        width = 1 if self.type == Numbers else 2
+        items = [v if width > 1 else (v,) for v in value]
+        for item in items:
+            if not isinstance(item, (list, tuple)) or len(item) != width:
+                raise bad
+            for c in item:
+                if isinstance(c, bool) or not isinstance(c, (int, float)) or not math.isfinite(c):
+                    raise bad
+                if self.min is not None and c < self.min or self.max is not None and c > self.max:
+                    raise bad
+        if width == 1:
+            return tuple(float(c) for c in value)
+        return tuple((float(x), float(y)) for x, y in value)
 
 
 def _fmt(x: float) -> str:
@@ -129,7 +172,7 @@ def specs(cls: type) -> tuple[ParamSpec, ...]:
         default = f.default if f.default is not dataclasses.MISSING else f.default_factory()  # type: ignore[misc]
         m = f.metadata
         out.append(ParamSpec(f.name, hints[f.name], default, m.get("min"), m.get("max"), m.get("step"),
-                             m.get("choices"), m.get("help", "")))
+                             m.get("choices"), m.get("help", ""), m.get("length")))
     return tuple(out)
 
 
@@ -141,8 +184,12 @@ def spec_of(cls: type, key: str, section: str) -> ParamSpec:
     raise SettingsError(f"unknown key {section}.{key!r}; valid keys of {section!r}: {valid}")
 
 
+def _jsonable(v):
+    return [_jsonable(x) for x in v] if isinstance(v, tuple) else v
+
+
 def to_dict(obj) -> dict[str, Any]:
-    return {s.name: (list(v) if isinstance(v := getattr(obj, s.name), tuple) else v) for s in specs(type(obj))}
+    return {s.name: _jsonable(getattr(obj, s.name)) for s in specs(type(obj))}
 
 
 def from_dict(cls: type, data: dict[str, Any], section: str, source: str = ""):

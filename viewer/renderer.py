@@ -19,6 +19,7 @@ BACKGROUNDS = {
 }
 WIRE_COLOR = (0.08, 0.09, 0.11)
 NORMAL_COLOR = (0.10, 0.35, 0.85)
+ISOLINE_COLOR = (0.12, 0.16, 0.30)
 
 
 class Renderer:
@@ -33,16 +34,20 @@ class Renderer:
             self._programs[key] = self.ctx.program(**program_sources(name, defines, stages))
         return self._programs[key]
 
-    def mesh_program(self, mesh: GpuMesh, display: DisplayParams) -> moderngl.Program:
-        """The surface program variant for these settings (compiled once, then cached)."""
-        defines = {"COLOR_MODE": 0 if not display.strip_colors else (2 if mesh.per_triangle_ids else 1)}
+    def surface_program(self, mesh: GpuMesh, display: DisplayParams, patches: bool = False) -> moderngl.Program:
+        """The lit-surface program variant for these settings (compiled once, then cached):
+        a triangle mesh (mesh.glsl) or GPU-tessellated patches (patch.glsl)."""
+        per_primitive = patches or mesh.per_triangle_ids  # a patch's triangles share its gl_PrimitiveID
+        defines = {"COLOR_MODE": 0 if not display.strip_colors else (2 if per_primitive else 1)}
         if mesh.flat:
             defines["FLAT"] = 1
-        stages = ("vertex_shader", "fragment_shader")
+        stages = ["vertex_shader", "fragment_shader"]
+        if patches:
+            stages[1:1] = ["tess_control_shader", "tess_evaluation_shader"]
         if display.wireframe:
             defines["WIREFRAME"] = 1
-            stages = ("vertex_shader", "geometry_shader", "fragment_shader")
-        return self.program("mesh.glsl", stages, **defines)
+            stages.insert(-1, "geometry_shader")
+        return self.program("patch.glsl" if patches else "mesh.glsl", tuple(stages), **defines)
 
     def draw(self, mesh: GpuMesh, display: DisplayParams, cam: CameraParams, viewport: tuple[int, int, int, int]) -> None:
         """Draw into the bound framebuffer's `viewport` (x, y, width, height in pixels)."""
@@ -50,23 +55,32 @@ class Renderer:
         width, height = viewport[2], viewport[3]
         ctx.viewport = viewport
         ctx.enable(moderngl.DEPTH_TEST)
-        ctx.disable(moderngl.CULL_FACE)
+        ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
         ctx.depth_func = "<"
         ctx.scissor = viewport  # the clear must not touch the rest of a window (the panel side)
         ctx.clear(depth=1.0)
         ctx.scissor = None
 
-        view, proj = camera.matrices(cam, mesh.center, mesh.radius, width / height)
-        prog = self.mesh_program(mesh, display)
-        _set(prog, u_view=view, u_proj=proj, u_color=display.color, u_wire_color=WIRE_COLOR,
-             u_wire_width=display.wire_width)
-        mesh.draw(prog, prog["u_draw_id"] if "u_draw_id" in prog else None)
+        matrices = camera.matrices_2d if mesh.view_2d else camera.matrices
+        view, proj = matrices(cam, mesh.center, mesh.radius, width / height)
+        surface = dict(u_view=view, u_proj=proj, u_color=display.color, u_wire_color=WIRE_COLOR,
+                       u_wire_width=display.wire_width)
+        if mesh.ranges:
+            prog = self.surface_program(mesh, display)
+            _set(prog, **surface)
+            mesh.draw(prog, prog["u_draw_id"] if "u_draw_id" in prog else None)
+        if mesh.patches is not None:
+            prog = self.surface_program(mesh, display, patches=True)
+            _set(prog, u_level=float(mesh.patches.level), **surface)
+            mesh.draw_patches(prog)
 
-        if display.normal_vectors:
+        if display.normal_vectors and mesh.ranges:
             lines = self.program("normals.glsl")
             _set(lines, u_view=view, u_proj=proj, u_flat=mesh.flat, u_line_color=NORMAL_COLOR,
                  u_length=display.normal_length * mesh.radius)
             mesh.draw(lines)
+
+        self._draw_overlays(mesh, view, proj, (width, height))
 
         # The background goes last, at the far plane, so only pixels the scene left empty pay for it.
         top, bottom = BACKGROUNDS[display.background]
@@ -75,6 +89,36 @@ class Renderer:
         ctx.depth_func = "<="
         self._background_vao.render(moderngl.TRIANGLES, vertices=3)
         ctx.depth_func = "<"
+
+    def _draw_overlays(self, mesh: GpuMesh, view, proj, size) -> None:
+        """Isoparametric lines, CPU polylines and points, GPU curves: wide lines in screen space."""
+        if mesh.view_2d:
+            # Drawn in order, like a 2D canvas: everything lies at z = 0, and "<=" lets each layer
+            # over the one before while the depth written still keeps the background out.
+            self.ctx.depth_func = "<="
+        common = dict(u_view=view, u_proj=proj, u_viewport=tuple(float(s) for s in size), u_depth_bias=2e-4)
+        if mesh.patches is not None and mesh.patches.isolines > 1:
+            prog = self.program("patch_isolines.glsl")
+            _set(prog, u_lines=float(mesh.patches.isolines), u_segments=float(max(mesh.patches.level, 8)),
+                 u_width=1.2, u_color=ISOLINE_COLOR, **common)
+            for swap in (False, True):
+                prog["u_swap"].value = swap
+                mesh.draw_patches(prog)
+        for line, buffer in mesh.lines:
+            points = line.mode == "points"
+            prog = self.program("lines.glsl", **({"POINTS": 1} if points else {}))
+            _set(prog, u_width=line.width, u_color=line.color, **common)
+            mesh.draw_lines(prog, line, buffer)
+        for curve, block in mesh.curves:
+            prog = self.program("curve.glsl")
+            _set(prog, u_width=curve.width, u_color=curve.color, **common)
+            if curve.samples > 1:
+                mesh.draw_curve(prog, curve, block, moderngl.LINE_STRIP)
+            if curve.sample_points or curve.samples == 1:
+                dots = self.program("curve.glsl", POINTS=1)
+                _set(dots, u_width=curve.width * 2.6, u_color=curve.color, **common)
+                mesh.draw_curve(dots, curve, block, moderngl.POINTS)
+        self.ctx.depth_func = "<"
 
 
 def _set(prog: moderngl.Program, **uniforms) -> None:

@@ -52,7 +52,8 @@ STAGES = {
 
 
 def program_sources(
-    name: str, defines: dict[str, object] | None = None, stages: tuple[str, ...] | None = None
+    name: str, defines: dict[str, object] | None = None, stages: tuple[str, ...] | None = None,
+    version: int = 410,
 ) -> dict[str, str]:
     """Split a single-file program (moderngl-window's `#if defined VERTEX_SHADER` layout) into stages.
 
@@ -62,7 +63,7 @@ def program_sources(
     body = shader_source(name)
     if stages is None:
         stages = tuple(stage for stage, macro in STAGES.items() if macro in body)
-    header = "#version 410 core\n" + "".join(f"#define {k} {v}\n" for k, v in (defines or {}).items())
+    header = f"#version {version} core\n" + "".join(f"#define {k} {v}\n" for k, v in (defines or {}).items())
     return {
         stage: f"{header}#define {macro} 1\n#line 1\n{body}"
         for stage, macro in STAGES.items()

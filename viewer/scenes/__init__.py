@@ -4,10 +4,14 @@ from __future__ import annotations
 
 from viewer.errors import SettingsError
 from viewer.scenes.base import Draw, Scene, SceneGeometry
+from viewer.scenes.curve import CurveScene
+from viewer.scenes.patches import PatchScene, TeapotScene
 from viewer.scenes.shapes import ShapesScene
 from viewer.scenes.sphere import SphereScene
 
-SCENES: dict[str, type[Scene]] = {cls.name: cls for cls in (ShapesScene, SphereScene)}
+SCENES: dict[str, type[Scene]] = {
+    cls.name: cls for cls in (ShapesScene, SphereScene, CurveScene, TeapotScene, PatchScene)
+}
 
 
 def scene_names() -> list[str]:

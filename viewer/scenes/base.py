@@ -28,28 +28,93 @@ class Draw:
         return n // 3 if self.mode == "triangles" else max(n - 2, 0)
 
 
+LINE_MODES = ("lines", "line_strip", "line_loop", "points")
+
+
+@dataclass
+class Lines:
+    """An overlay drawn with wide screen-space lines (or round points): control polygons and nets,
+    de Casteljau construction, convex hulls."""
+
+    positions: np.ndarray  # (K, 3)
+    mode: str = "line_strip"
+    color: tuple[float, float, float] = (0.15, 0.15, 0.18)
+    width: float = 1.5  # pixels (the diameter for points)
+
+    def __post_init__(self):
+        if self.mode not in LINE_MODES:
+            raise ValueError(f"line mode {self.mode!r}; valid: {', '.join(LINE_MODES)}")
+        self.positions = np.asarray(self.positions, dtype=np.float64).reshape(-1, 3)
+
+
+CURVE_MAX_POINTS = 32  # the control-point block of shaders/curve.glsl (degree 31)
+
+
+@dataclass
+class GpuCurve:
+    """A (rational) Bézier curve the vertex shader evaluates by de Casteljau from gl_VertexID."""
+
+    control: np.ndarray  # (n + 1, 4) homogeneous: (w x, w y, w z, w); w = 0 is a point at infinity
+    samples: int
+    color: tuple[float, float, float] = (0.10, 0.32, 0.80)
+    width: float = 2.5
+    sample_points: bool = False  # also draw the evaluated samples as dots
+
+
+@dataclass
+class GpuPatches:
+    """Bicubic Bézier patches tessellated on the GPU (quads domain), 16 control points each, row-major."""
+
+    control: np.ndarray  # (P, 4, 4, 3)
+    level: int
+    isolines: int = 0  # isoparametric lines per direction per patch (0: none)
+
+
 @dataclass
 class SceneGeometry:
-    """Arrays ready for upload (float64 here, float32 at upload) plus stats lines for the panel/CLI."""
+    """Arrays ready for upload (float64 here, float32 at upload) plus stats lines for the panel/CLI.
+
+    A scene may also carry overlays (`lines`), curves and patches the GPU evaluates, and may ask
+    for the 2D view (orthographic, looking down -z, for curves in the plane)."""
 
     positions: np.ndarray
     normals: np.ndarray
     draws: list[Draw]
     flat: bool = False  # facet normals from screen-space derivatives (strips share vertices)
     info: dict[str, Any] = field(default_factory=dict)
+    lines: list[Lines] = field(default_factory=list)
+    curves: list[GpuCurve] = field(default_factory=list)
+    patches: GpuPatches | None = None
+    view_2d: bool = False
+    frame: np.ndarray | None = None  # points the camera frames (default: everything drawn)
 
     @property
     def n_triangles(self) -> int:
-        return sum(d.n_triangles for d in self.draws)
+        n = sum(d.n_triangles for d in self.draws)
+        if self.patches is not None:
+            n += len(self.patches.control) * 2 * self.patches.level**2
+        return n
 
     @property
     def n_indices(self) -> int:
         return sum(len(d.indices) for d in self.draws)
 
+    def all_points(self) -> np.ndarray:
+        parts = [np.asarray(self.positions, dtype=np.float64).reshape(-1, 3)]
+        parts += [line.positions for line in self.lines]
+        if self.patches is not None:
+            parts.append(self.patches.control.reshape(-1, 3))
+        for c in self.curves:
+            finite = c.control[c.control[:, 3] != 0]
+            parts.append(finite[:, :3] / finite[:, 3:])
+        points = np.concatenate(parts) if parts else np.zeros((0, 3))
+        return points if len(points) else np.zeros((1, 3))
+
     def bounding_sphere(self) -> tuple[np.ndarray, float]:
-        lo, hi = self.positions.min(axis=0), self.positions.max(axis=0)
+        points = self.all_points() if self.frame is None else np.asarray(self.frame, dtype=np.float64).reshape(-1, 3)
+        lo, hi = points.min(axis=0), points.max(axis=0)
         center = (lo + hi) / 2
-        radius = float(np.sqrt(((self.positions - center) ** 2).sum(axis=1).max()))
+        radius = float(np.sqrt(((points - center) ** 2).sum(axis=1).max()))
         return center, max(radius, 1e-6)
 
 

@@ -1,0 +1,177 @@
+"""The `curve` scene: a 2D Bézier editor — single curve of degree n, piecewise cubic with a
+continuity mode, or rational with per-point weights (the circle presets) — with the control
+polygon, convex hull, the de Casteljau construction at t and the curve evaluated on the GPU."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+
+from geometry.bezier import PiecewiseCubic, circle, de_casteljau, rational_de_casteljau, semicircle, to_homogeneous
+from geometry.errors import GeometryError
+from geometry.hull import convex_hull_2d
+from viewer.params import Numbers, Points2D, param
+from viewer.scenes.base import CURVE_MAX_POINTS, GpuCurve, Lines, Scene, SceneGeometry
+
+POLYGON = (0.45, 0.46, 0.50)
+HULL = (0.55, 0.75, 0.55)
+LEVELS = ((0.85, 0.45, 0.10), (0.60, 0.25, 0.65), (0.15, 0.55, 0.55), (0.70, 0.60, 0.10))
+POINT = (0.85, 0.12, 0.10)
+INFINITE = (0.95, 0.65, 0.10)  # a control point at infinity (w = 0), drawn at its direction
+
+DEFAULT_POINTS = ((-1.6, -0.6), (-1.0, 0.9), (0.1, 1.1), (0.6, -0.9), (1.6, 0.4))
+PIECEWISE_POINTS = ((-2.0, 0.0), (-1.6, 1.0), (-0.8, 1.0), (-0.4, 0.0), (0.0, -1.0), (0.8, -1.0), (1.2, 0.0),
+                    (1.6, 1.0), (2.2, 0.6), (2.4, -0.4))
+PRESETS = ("custom", "semicircle", "circle", "circle-2")
+# The 2D view frames this box (and any point outside it), so dragging a point does not move the view.
+CANVAS = np.array([[-2.6, -1.8, 0.0], [2.6, 1.8, 0.0]])
+
+
+@dataclass(frozen=True)
+class CurveParams:
+    kind: str = param("bezier", choices=("bezier", "piecewise", "rational"),
+                      help="One Bézier curve of degree n, a piecewise cubic, or a rational curve with weights")
+    points: Points2D = param(DEFAULT_POINTS, min=-100.0, max=100.0, length=(1, 64),
+                             help="Control points (drag them in the window); piecewise: 3k + 1 of them")
+    weights: Numbers = param((), min=0.0, max=100.0, length=(0, 64),
+                             help="Rational: one weight per point (empty: all 1; 0 puts a point at infinity)")
+    preset: str = param("custom", choices=PRESETS,
+                        help="Rational presets: the course's semicircle (a point at infinity), the full circle "
+                             "as four 90° arcs, or as two semicircles")
+    continuity: str = param("C1", choices=("C0", "G1", "C1"), help="Piecewise: the condition at every joint")
+    t: float = param(0.5, min=0.0, max=1.0, step=0.01, help="Parameter of the de Casteljau construction")
+    samples: int = param(64, min=1, max=256, step=1, help="Points the GPU evaluates; few show the polyline")
+    construction: bool = param(True, help="Draw the de Casteljau construction at t")
+    control_polygon: bool = param(True, help="Draw the control polygon")
+    hull: bool = param(False, help="Draw the convex hull of the control points")
+    sample_points: bool = param(False, help="Mark the evaluated samples")
+
+
+def _h(points: np.ndarray, weights: np.ndarray | None = None) -> np.ndarray:
+    """2D points -> homogeneous (w x, w y, 0, w) for the curve shader."""
+    p3 = np.column_stack([points, np.zeros(len(points))])
+    if weights is None:
+        return np.column_stack([p3, np.ones(len(points))])
+    return to_homogeneous(p3, weights)
+
+
+def _lift(points: np.ndarray) -> np.ndarray:
+    return np.column_stack([points, np.zeros(len(points))])
+
+
+class CurveScene(Scene):
+    name = "curve"
+    title = "Bézier curves: de Casteljau, piecewise, rational"
+    Params = CurveParams
+    presets = {
+        "construction": {},
+        "few-samples": {"curve": {"samples": 4, "sample_points": True, "construction": False}},
+        "piecewise": {"curve": {"kind": "piecewise", "points": PIECEWISE_POINTS, "t": 0.45}},
+        "circle": {"curve": {"kind": "rational", "preset": "circle", "hull": True}},
+        "semicircle": {"curve": {"kind": "rational", "preset": "semicircle", "t": 0.3}},
+    }
+
+    def build(self, p: CurveParams) -> SceneGeometry:
+        curves, lines, info = [], [], {"kind": p.kind, "samples per curve": p.samples}
+        pieces = self._pieces(p)  # [(points (n+1, 2), weights or None)]
+        polygon_points = np.concatenate([pts for pts, _ in pieces])
+        for pts, w in pieces:
+            curves.append(GpuCurve(_h(pts, w), p.samples, sample_points=p.sample_points))
+            if p.control_polygon:
+                lines.append(Lines(_lift(pts), "line_strip", POLYGON, 1.2))
+        if p.hull and len(polygon_points) >= 3:
+            finite = np.concatenate([pts if w is None else pts[w > 0] for pts, w in pieces])
+            lines.append(Lines(_lift(finite[convex_hull_2d(finite)]), "line_loop", HULL, 1.5))
+        if p.construction:
+            lines += self._construction(pieces, p.t, info)
+        for pts, w in pieces:
+            infinite = np.zeros(len(pts), bool) if w is None else w == 0
+            if (~infinite).any():
+                lines.append(Lines(_lift(pts[~infinite]), "points", POINT, 8.0))
+            if infinite.any():
+                lines.append(Lines(_lift(pts[infinite]), "points", INFINITE, 9.0))
+        info["control points"] = len(polygon_points)
+        info["degree"] = ", ".join(sorted({str(len(pts) - 1) for pts, _ in pieces}))
+        frame = np.vstack([CANVAS, _lift(polygon_points)])
+        return SceneGeometry(np.zeros((0, 3)), np.zeros((0, 3)), [], info=info, lines=lines, curves=curves,
+                             view_2d=True, frame=frame)
+
+    def _pieces(self, p: CurveParams):
+        points = np.asarray(p.points, dtype=np.float64).reshape(-1, 2)
+        if p.kind == "rational" and p.preset != "custom":
+            if p.preset == "semicircle":
+                return [semicircle(1.5)]
+            return list(circle(1.5, arcs=4 if p.preset == "circle" else 2))
+        if p.kind == "piecewise":
+            if len(points) < 4 or (len(points) - 1) % 3:
+                raise GeometryError(f"curve.points: a piecewise cubic needs 3k + 1 points (4, 7, 10, ...), got {len(points)}")
+            curve = PiecewiseCubic(points, (p.continuity,) * ((len(points) - 1) // 3 - 1))
+            return [(seg, None) for seg in curve.segments()]
+        if len(points) > CURVE_MAX_POINTS:
+            raise GeometryError(f"curve.points: one Bézier curve takes at most {CURVE_MAX_POINTS} points on the GPU "
+                                f"(degree {CURVE_MAX_POINTS - 1}), got {len(points)}; use kind=piecewise for more")
+        if p.kind == "rational":
+            weights = np.ones(len(points)) if not p.weights else np.asarray(p.weights)
+            if len(weights) != len(points):
+                raise GeometryError(f"curve.weights: {len(weights)} weights for {len(points)} points; give one per point")
+            return [(points, weights)]
+        return [(points, None)]
+
+    def _construction(self, pieces, t: float, info) -> list[Lines]:
+        """The de Casteljau levels at t on the piece that holds t (piecewise: global t over all segments)."""
+        k = min(int(t * len(pieces)), len(pieces) - 1)
+        local = t * len(pieces) - k
+        pts, w = pieces[k]
+        if w is None:
+            levels = de_casteljau(pts, local)
+        else:
+            h = rational_de_casteljau(pts, w, local)
+            levels = [lv[..., :-1] / np.where(lv[..., -1:] == 0, np.nan, lv[..., -1:]) for lv in h]
+        out = []
+        for r, level in enumerate(levels[1:], start=1):
+            level = level[np.isfinite(level).all(axis=1)]
+            if len(level) >= 2:
+                out.append(Lines(_lift(level), "line_strip", LEVELS[(r - 1) % len(LEVELS)], 1.3))
+            elif len(level) == 1:
+                out.append(Lines(_lift(level), "points", (0.05, 0.05, 0.05), 11.0))
+                info["C(t)"] = f"({level[0, 0]:.3f}, {level[0, 1]:.3f})"
+        return out
+
+    # -- editing in the window --------------------------------------------------------
+
+    @staticmethod
+    def handles(p: CurveParams) -> np.ndarray:
+        """The draggable points (the control points of `points`; presets have none)."""
+        if p.kind == "rational" and p.preset != "custom":
+            return np.zeros((0, 2))
+        return np.asarray(p.points, dtype=np.float64).reshape(-1, 2)
+
+    @staticmethod
+    def move_handle(p: CurveParams, index: int, xy) -> CurveParams:
+        points = np.asarray(p.points, dtype=np.float64).reshape(-1, 2)
+        if p.kind == "piecewise" and len(points) >= 4 and (len(points) - 1) % 3 == 0:
+            curve = PiecewiseCubic(points, (p.continuity,) * ((len(points) - 1) // 3 - 1))
+            points = np.asarray(curve.moved(index, xy).points)
+        else:
+            points = points.copy()
+            points[index] = xy
+        return dataclasses.replace(p, points=tuple(map(tuple, np.round(points, 6).tolist())))
+
+    @staticmethod
+    def add_point(p: CurveParams) -> CurveParams:
+        """Append after the last point, continuing the last edge (piecewise: a whole segment)."""
+        pts = np.asarray(p.points, dtype=np.float64).reshape(-1, 2)
+        step = pts[-1] - pts[-2] if len(pts) >= 2 else np.array([0.5, 0.0])
+        count = 3 if p.kind == "piecewise" else 1
+        new = [pts[-1] + step * (i + 1) for i in range(count)]
+        weights = p.weights + (1.0,) * count if p.weights else ()
+        points = tuple(map(tuple, np.round(np.vstack([pts, new]), 6).tolist()))
+        return dataclasses.replace(p, points=points, weights=weights, preset="custom")
+
+    @staticmethod
+    def remove_point(p: CurveParams) -> CurveParams:
+        count = 3 if p.kind == "piecewise" else 1
+        keep = max(len(p.points) - count, 4 if p.kind == "piecewise" else 1)
+        return dataclasses.replace(p, points=p.points[:keep], weights=p.weights[:keep] if p.weights else ())

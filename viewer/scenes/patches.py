@@ -1,0 +1,125 @@
+"""The `teapot` and `patch` scenes: bicubic Bézier patches, tessellated on the GPU (TCS + TES over
+the quads domain) or evaluated on the CPU (batched numpy) and uploaded as triangles."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from geometry.bezier import patch_point, read_bpt, tessellate
+from geometry.normals import split_facets
+from viewer.params import Numbers, param
+from viewer.resources import asset_dir
+from viewer.scenes.base import Draw, GpuPatches, Lines, Scene, SceneGeometry
+
+NET_COLOR = (0.78, 0.18, 0.12)
+ISO_SEGMENTS = 32
+
+
+@lru_cache(maxsize=1)
+def teapot_patches() -> np.ndarray:
+    """The 32 bicubic patches of assets/teapot.bpt as (32, 4, 4, 3)."""
+    return np.stack(read_bpt(asset_dir() / "teapot.bpt"))
+
+
+def control_net(control: np.ndarray) -> list[Lines]:
+    """Rows and columns of each control grid as segments, and the control points as dots."""
+    rows = np.stack([control[:, :, :-1], control[:, :, 1:]], axis=3).reshape(-1, 3)
+    cols = np.stack([control[:, :-1, :], control[:, 1:, :]], axis=3).reshape(-1, 3)
+    return [Lines(np.concatenate([rows, cols]), "lines", NET_COLOR, 1.2),
+            Lines(control.reshape(-1, 3), "points", NET_COLOR, 5.0)]
+
+
+def cpu_isolines(control: np.ndarray, lines: int) -> Lines:
+    """Isoparametric lines (u and v constant) evaluated on the CPU, as segments."""
+    k = np.linspace(0.0, 1.0, lines)
+    s = np.linspace(0.0, 1.0, ISO_SEGMENTS + 1)
+    segments = []
+    for c in control:
+        for u, v in ((np.repeat(k, len(s)), np.tile(s, lines)), (np.tile(s, lines), np.repeat(k, len(s)))):
+            pts = patch_point(c, u, v).reshape(lines, len(s), 3)
+            segments.append(np.stack([pts[:, :-1], pts[:, 1:]], axis=2).reshape(-1, 3))
+    return Lines(np.concatenate(segments), "lines", (0.12, 0.16, 0.30), 1.2)
+
+
+def patch_geometry(control: np.ndarray, p) -> SceneGeometry:
+    """Shared by both scenes: p has tess_level, evaluation, normals, control_net, isolines.
+    The camera frames the control points, so the view is the same at every level and for both
+    evaluations."""
+    level, count = p.tess_level, len(control)
+    info = {"patches": count, "tessellated triangles": count * 2 * level * level}
+    lines = control_net(control) if p.control_net else []
+    if p.evaluation == "gpu":
+        info["evaluation"] = "GPU: tessellation control + evaluation shaders"
+        geometry = SceneGeometry(np.zeros((0, 3)), np.zeros((0, 3)), [], flat=p.normals == "facet", info=info,
+                                 lines=lines, patches=GpuPatches(control, level, p.isolines), frame=control)
+        return geometry
+    tess = tessellate(control, level)
+    positions, faces, normals = tess.positions, tess.faces, tess.normals
+    if p.normals == "facet":
+        positions, faces, normals = split_facets(positions, faces)
+    info["evaluation"] = "CPU: batched numpy, uploaded as triangles"
+    if p.isolines > 1:
+        lines.append(cpu_isolines(control, p.isolines))
+    return SceneGeometry(positions, normals, [Draw("triangles", faces)], info=info, lines=lines, frame=control)
+
+
+EVALUATION = dict(choices=("gpu", "cpu"), help="Tessellate in shaders (gpu) or evaluate with numpy and upload (cpu)")
+NORMALS = dict(choices=("vertex", "facet"), help="Analytic normals dS/du x dS/dv, or facet normals of the tessellated triangles")
+
+
+@dataclass(frozen=True)
+class TeapotParams:
+    tess_level: int = param(8, min=1, max=64, step=1, help="Tessellation level: each patch becomes 2 L^2 triangles")
+    evaluation: str = param("gpu", **EVALUATION)
+    normals: str = param("vertex", **NORMALS)
+    control_net: bool = param(False, help="Show the 4x4 control nets")
+    isolines: int = param(0, min=0, max=16, step=1, help="Isoparametric lines per patch and direction (0: none)")
+
+
+class TeapotScene(Scene):
+    name = "teapot"
+    title = "Utah teapot: 32 bicubic Bézier patches"
+    Params = TeapotParams
+    presets = {
+        "level-8": {},
+        "level-2": {"teapot": {"tess_level": 2}, "display": {"wireframe": True}},
+        "facet": {"teapot": {"tess_level": 4, "normals": "facet"}},
+        "control-net": {"teapot": {"control_net": True, "tess_level": 12}},
+        "isolines": {"teapot": {"isolines": 5}},
+    }
+
+    def build(self, p: TeapotParams) -> SceneGeometry:
+        return patch_geometry(teapot_patches(), p)
+
+
+def _wave() -> tuple[float, ...]:
+    i, j = np.meshgrid(np.arange(4), np.arange(4), indexing="ij")
+    return tuple(float(round(z, 3)) for z in (0.9 * np.sin(1.3 * i) * np.cos(1.1 * j)).ravel())
+
+
+@dataclass(frozen=True)
+class PatchParams:
+    heights: Numbers = param(_wave(), min=-3.0, max=3.0, length=(16, 16),
+                             help="z of the 16 control points, row by row (x, y on a regular grid)")
+    tess_level: int = param(16, min=1, max=64, step=1, help="Tessellation level: the patch becomes 2 L^2 triangles")
+    evaluation: str = param("gpu", **EVALUATION)
+    normals: str = param("vertex", **NORMALS)
+    control_net: bool = param(True, help="Show the 4x4 control net")
+    isolines: int = param(6, min=0, max=16, step=1, help="Isoparametric lines per direction (0: none)")
+
+
+class PatchScene(Scene):
+    name = "patch"
+    title = "One bicubic Bézier patch with its control net"
+    Params = PatchParams
+    presets = {"default": {}, "flat-saddle": {"patch": {"heights": (1, 0.3, -0.3, -1, 0.3, 0.1, -0.1, -0.3,
+                                                                    -0.3, -0.1, 0.1, 0.3, -1, -0.3, 0.3, 1)}}}
+
+    def build(self, p: PatchParams) -> SceneGeometry:
+        g = np.linspace(-1.5, 1.5, 4)
+        y, x = np.meshgrid(g, g, indexing="ij")  # row i runs along y, column j along x
+        control = np.stack([x, y, np.reshape(p.heights, (4, 4))], axis=-1)[None]
+        return patch_geometry(control, p)
