@@ -1,0 +1,202 @@
+"""Terrain regeneration time per algorithm and size, and fBm against peer noise libraries.
+
+Part 1, per algorithm at 257^2, 513^2 and 1025^2 (median of --repeat runs):
+  heights   the generator at its defaults (ridged also at 8 octaves)
+  buffer    height scale, central-difference normals and the interleaved float32
+            x y z nx ny nz array that glBufferData takes (terrain.vertex_buffer)
+  total     heights + buffer; target at 513^2: <= 33 ms, so dragging a slider stays >= 30 fps
+  facet     (information) the unshared flat-shading buffer, 6x the vertices
+The index buffer (grid_faces / grid_strips) depends on the size only and is cached.
+
+Part 2, fBm of 6 octaves of 2-D gradient noise (lacunarity 2, gain 0.5) on a 513^2 grid:
+  tessera          terrain.fbm (gradient and value noise)
+  noise            noise.pnoise2(x, y, octaves=6) called per sample (the package has no array API)
+  pyfastnoiselite  FastNoiseLite Perlin + FBm, gen_from_coords on prebuilt float32 coordinates
+  opensimplex      opensimplex.noise2array, one call per octave, summed
+Peers run in a child process of --peer-python (default: this python); n/a where not installed.
+Target: tessera faster than the fastest peer.
+
+    python benchmarks/terrain.py [--repeat 7] [--peer-python /tmp/venv-terrain/bin/python]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[1]
+TARGET_MS = 33.0
+PEER_N = 513
+OCTAVES = 6
+
+
+def median_ms(fn, repeat: int, warmup: int = 1) -> float:
+    for _ in range(warmup):
+        fn()
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t)
+    return float(np.median(times) * 1e3)
+
+
+# ---------------------------------------------------------------- peers (child process)
+
+
+def peer_worker(n: int, repeat: int) -> dict:
+    """Time the peers on an n x n grid; returns {name: ms or None}. Runs under --peer-python."""
+    out: dict = {}
+    freq = 8.0 / (n - 1)  # 8 cycles over the grid, like tessera's frequency=8 per tile
+    t = np.arange(n) * freq
+    try:
+        import noise
+
+        def run_noise():
+            z = np.empty((n, n))
+            for j in range(n):
+                y = float(t[j])
+                row = z[j]
+                for i in range(n):
+                    row[i] = noise.pnoise2(float(t[i]), y, octaves=OCTAVES, persistence=0.5, lacunarity=2.0)
+            return z
+
+        out["noise.pnoise2 per sample"] = median_ms(run_noise, max(1, repeat // 4), warmup=0)
+    except ImportError:
+        out["noise.pnoise2 per sample"] = None
+    try:
+        from pyfastnoiselite.pyfastnoiselite import FastNoiseLite, FractalType, NoiseType
+
+        f = FastNoiseLite(1)
+        f.noise_type = NoiseType.NoiseType_Perlin
+        f.fractal_type = FractalType.FractalType_FBm
+        f.fractal_octaves = OCTAVES
+        f.fractal_lacunarity = 2.0
+        f.fractal_gain = 0.5
+        f.frequency = freq
+        x, y = np.meshgrid(np.arange(n, dtype=np.float32), np.arange(n, dtype=np.float32))
+        coords = np.ascontiguousarray(np.stack([x.ravel(), y.ravel()]))
+        out["pyfastnoiselite"] = median_ms(lambda: f.gen_from_coords(coords), repeat)
+    except ImportError:
+        out["pyfastnoiselite"] = None
+    try:
+        import opensimplex
+
+        opensimplex.seed(1)
+
+        def run_os():
+            z = np.zeros((n, n))
+            for k in range(OCTAVES):
+                z += 0.5**k * opensimplex.noise2array(t * 2**k, t * 2**k)
+            return z
+
+        out["opensimplex noise2array"] = median_ms(run_os, 1, warmup=0)
+    except ImportError:
+        out["opensimplex noise2array"] = None
+    return out
+
+
+def run_peers(python: str, n: int, repeat: int) -> dict:
+    cmd = [python, str(Path(__file__).resolve()), "--peer-worker", str(n), "--repeat", str(repeat)]
+    try:
+        res = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
+    except (OSError, subprocess.TimeoutExpired) as e:
+        print(f"peers: {python} failed: {e}", file=sys.stderr)
+        return {}
+    if res.returncode != 0:
+        print(f"peers: {python} failed:\n{res.stderr}", file=sys.stderr)
+        return {}
+    return json.loads(res.stdout.strip().splitlines()[-1])
+
+
+# ---------------------------------------------------------------- tessera
+
+
+def cases():
+    from geometry import terrain as T
+
+    return [
+        ("diamond-square", lambda n: T.diamond_square(n, seed=1)),
+        ("square-square", lambda n: T.square_square(n, seed=1)),
+        ("fbm (6 oct)", lambda n: T.fbm(n, seed=1)),
+        ("fbm value (6 oct)", lambda n: T.fbm(n, seed=1, basis="value")),
+        ("ridged (6 oct)", lambda n: T.ridged(n, seed=1)),
+        ("ridged (8 oct)", lambda n: T.ridged(n, seed=1, octaves=8)),
+    ]
+
+
+def bench_algorithms(sizes, repeat):
+    from geometry import terrain as T
+
+    rows = []
+    for name, gen in cases():
+        for n in sizes:
+            spacing = 2.0 / 2**n
+            z = gen(n)
+            buf = T.vertex_buffer(0.4 * z, spacing, (-1.0, -1.0))
+            heights = median_ms(lambda: gen(n), repeat)
+            buffer = median_ms(lambda: T.vertex_buffer(0.4 * z, spacing, (-1.0, -1.0), out=buf), repeat)
+            facet = median_ms(lambda: T.facet_vertex_buffer(0.4 * z, spacing, (-1.0, -1.0)), max(1, repeat // 3))
+            rows.append((name, 2**n + 1, heights, buffer, heights + buffer, facet))
+    return rows
+
+
+def bench_tessera_fbm(repeat):
+    from geometry import terrain as T
+
+    n = int(np.log2(PEER_N - 1))
+    kw = dict(octaves=OCTAVES, H=1.0, frequency=8.0, seed=1)  # gain 2**-1 = 0.5
+    return {
+        "tessera fbm (gradient)": median_ms(lambda: T.fbm(n, **kw), repeat),
+        "tessera fbm (value)": median_ms(lambda: T.fbm(n, basis="value", **kw), repeat),
+    }
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--repeat", type=int, default=7)
+    ap.add_argument("--sizes", type=int, nargs="+", default=[8, 9, 10], help="size exponents n (grid 2^n + 1)")
+    ap.add_argument("--peer-python", default=sys.executable, help="python with noise, pyfastnoiselite, opensimplex")
+    ap.add_argument("--peer-worker", type=int, default=None, help=argparse.SUPPRESS)
+    args = ap.parse_args(argv)
+
+    if args.peer_worker is not None:
+        print(json.dumps(peer_worker(args.peer_worker, args.repeat)))
+        return 0
+
+    sys.path.insert(0, str(REPO))
+    print("Part 1: regeneration per algorithm (ms, median of %d)" % args.repeat)
+    print(f"{'algorithm':<20}{'grid':>7}{'heights':>10}{'buffer':>9}{'total':>9}{'vs 33 ms':>10}{'facet buf':>11}")
+    for name, size, h, b, tot, facet in bench_algorithms(args.sizes, args.repeat):
+        mark = f"{tot / TARGET_MS:>9.2f}x" if size == 513 else f"{'':>10}"
+        print(f"{name:<20}{size:>5}^2{h:>10.1f}{b:>9.1f}{tot:>9.1f}{mark}{facet:>11.1f}")
+    print("  (ratio column: total / 33 ms target at 513^2; <= 1.00 meets it)")
+
+    print(f"\nPart 2: fBm, {OCTAVES} octaves of 2-D gradient noise, {PEER_N}^2 samples (ms)")
+    ours = bench_tessera_fbm(args.repeat)
+    peers = run_peers(args.peer_python, PEER_N, args.repeat)
+    names = ["noise.pnoise2 per sample", "pyfastnoiselite", "opensimplex noise2array"]
+    results = {**ours, **{k: peers.get(k) for k in names}}
+    fastest_peer = min((v for k, v in results.items() if k in names and v is not None), default=None)
+    for k, v in results.items():
+        if v is None:
+            print(f"  {k:<28}{'n/a':>10}")
+        else:
+            rel = f"{v / fastest_peer:>8.2f}x fastest peer" if fastest_peer else ""
+            print(f"  {k:<28}{v:>10.1f}  {rel}")
+    if fastest_peer:
+        ok = ours["tessera fbm (gradient)"] < fastest_peer
+        print(f"  target (gradient fBm faster than the fastest peer): {'met' if ok else 'NOT met'}")
+    else:
+        print("  no peer installed: pass --peer-python")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
