@@ -45,3 +45,11 @@ def test_cpu_isolines_match_gpu_isolines(offscreen):
     plain, _ = offscreen.render(teapot(tess_level=12, isolines=0))
     assert compare(gpu, cpu).fraction < 0.02
     assert not compare(gpu, plain).matches
+
+
+def test_high_level_pieces_draw_the_same_teapot_as_the_cpu(offscreen):
+    gpu, gs = offscreen.render(teapot(tess_level=48, evaluation="gpu"))
+    cpu, cs = offscreen.render(teapot(tess_level=48, evaluation="cpu"))
+    assert gs["triangles"] == cs["triangles"] == 32 * 2 * 48**2
+    assert gs["draw calls"] > 1  # split to stay under llvmpipe's tessellation cliff
+    assert compare(gpu, cpu).matches

@@ -21,6 +21,9 @@ GL_MODES = {
 }
 
 
+TESS_VERTEX_BUDGET = 32768  # tessellated vertices per draw call (see GpuMesh.draw_patches)
+
+
 @dataclass(frozen=True)
 class DrawRange:
     mode: int
@@ -77,9 +80,13 @@ class GpuMesh:
             "vertices": len(positions),
             "indices": int(starts[-1]),
             "triangles": geometry.n_triangles,
-            "draw calls": len(self.ranges) + (1 if self.patches is not None else 0),
+            "draw calls": len(self.ranges) + (self.patch_draws(self.patches.level) if self.patches is not None else 0),
             **geometry.info,
         }
+
+    def patch_draws(self, level: int) -> int:
+        per_draw = max(1, TESS_VERTEX_BUDGET // (level + 1) ** 2)
+        return -(-len(self.patches.control) // per_draw)
 
     def _curve_block(self, curve: GpuCurve) -> moderngl.Buffer:
         control = np.asarray(curve.control, dtype=np.float32).reshape(-1, 4)
@@ -114,10 +121,17 @@ class GpuMesh:
 
     # -- GPU patches, curves, overlays ---------------------------------------------------
 
-    def draw_patches(self, program: moderngl.Program) -> None:
+    def draw_patches(self, program: moderngl.Program, vertices_per_patch: int) -> None:
+        """All patches, in draw calls of at most TESS_VERTEX_BUDGET tessellated vertices: Mesa's
+        llvmpipe slows down 20-40x on a draw that tessellates more than about 2^16 vertices (the
+        teapot at level 48: 620 ms a frame in one draw, 27 ms in two)."""
         vao = self._vaos.get(program, "patches", lambda: self.ctx.vertex_array(program, [(self.patch_vbo, "3f", "in_position")]))
         self.ctx.patch_vertices = 16
-        vao.render(moderngl.PATCHES)
+        count = len(self.patches.control)
+        per_draw = max(1, min(count, TESS_VERTEX_BUDGET // max(vertices_per_patch, 1)))
+        for first in range(0, count, per_draw):
+            n = min(per_draw, count - first)
+            vao.render(moderngl.PATCHES, vertices=16 * n, first=16 * first)
 
     def draw_lines(self, program: moderngl.Program, line: Lines, buffer: moderngl.Buffer) -> None:
         vao = self._vaos.get(program, id(buffer), lambda: self.ctx.vertex_array(program, [(buffer, "3f", "in_position")]))

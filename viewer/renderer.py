@@ -72,7 +72,7 @@ class Renderer:
         if mesh.patches is not None:
             prog = self.surface_program(mesh, display, patches=True)
             _set(prog, u_level=float(mesh.patches.level), **surface)
-            mesh.draw_patches(prog)
+            mesh.draw_patches(prog, (mesh.patches.level + 1) ** 2)
 
         if display.normal_vectors and mesh.ranges:
             lines = self.program("normals.glsl")
@@ -103,7 +103,7 @@ class Renderer:
                  u_width=1.2, u_color=ISOLINE_COLOR, **common)
             for swap in (False, True):
                 prog["u_swap"].value = swap
-                mesh.draw_patches(prog)
+                mesh.draw_patches(prog, mesh.patches.isolines * (max(mesh.patches.level, 8) + 1))
         for line, buffer in mesh.lines:
             points = line.mode == "points"
             prog = self.program("lines.glsl", **({"POINTS": 1} if points else {}))
