@@ -5,13 +5,25 @@
 
 in vec3 in_position;
 in vec3 in_normal;
+#if COLOR_MODE == 3
+in vec3 in_color;
+#endif
 uniform mat4 u_view;
 uniform mat4 u_proj;
-out Vertex { vec3 pos; vec3 normal; } vout;
+out Vertex {
+    vec3 pos;
+    vec3 normal;
+#if COLOR_MODE == 3
+    vec3 color;
+#endif
+} vout;
 
 void main() {
     vec4 p = u_view * vec4(in_position, 1.0);
     vout.pos = p.xyz;
+#if COLOR_MODE == 3
+    vout.color = in_color;
+#endif
     vout.normal = mat3(u_view) * in_normal;  // the view matrix is rigid: no inverse transpose needed
     gl_Position = u_proj * p;
 }

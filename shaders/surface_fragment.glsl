@@ -8,11 +8,15 @@
 #define FRAG_BLOCK Vertex
 #endif
 
+// COLOR_MODE: 0 display color, 1 per draw call, 2 per triangle, 3 per vertex.
 // Variants are compiled per setting (FLAT, COLOR_MODE, WIREFRAME) rather than branched on
 // uniforms: on a software rasterizer every untaken branch still costs.
 in FRAG_BLOCK {
     vec3 pos;
     vec3 normal;
+#if COLOR_MODE == 3
+    vec3 color;
+#endif
 #if defined WIREFRAME
     vec3 bary;
 #endif
@@ -40,6 +44,8 @@ void main() {
     vec3 albedo = id_color(u_draw_id);
 #elif COLOR_MODE == 2
     vec3 albedo = id_color(gl_PrimitiveID);  // one color per listed triangle
+#elif COLOR_MODE == 3
+    vec3 albedo = fin.color;  // per-vertex colors (terrain by height and slope)
 #else
     vec3 albedo = u_color;
 #endif

@@ -34,6 +34,7 @@ class Case:
 
 
 SPHERE_COARSE = {"latitudes": 8, "longitudes": 16}
+TERRAIN_VIEW = {"elevation": 35.0, "distance": 0.8}
 PIECEWISE = ((-2.0, 0.0), (-1.6, 1.0), (-0.8, 1.0), (-0.4, 0.0), (0.0, -1.0), (0.8, -1.0), (1.2, 0.0),
              (1.6, 1.0), (2.2, 0.6), (2.4, -0.4))
 
@@ -70,6 +71,18 @@ CASES = {
                             twin={"curve": {"t": 0.8}}),
     "curve-circle": Case("curve", {"curve": {"kind": "rational", "preset": "circle", "construction": False}},
                          twin={"curve": {"preset": "circle-2"}}),
+    "terrain-fbm": Case("terrain", {"terrain": {"algorithm": "fbm"}, "camera": TERRAIN_VIEW},
+                        twin={"terrain": {"seed": 2}}),
+    "terrain-ridged": Case("terrain", {"terrain": {"algorithm": "ridged", "height": 0.45}, "camera": TERRAIN_VIEW},
+                           twin={"terrain": {"seed": 2}}),
+    "terrain-diamond-square": Case("terrain", {"terrain": {"algorithm": "diamond-square"}, "camera": TERRAIN_VIEW},
+                                   twin={"terrain": {"seed": 2}}),
+    "terrain-square-square": Case("terrain", {"terrain": {"algorithm": "square-square"}, "camera": TERRAIN_VIEW},
+                                  twin={"terrain": {"seed": 2}}),
+    "terrain-facet": Case("terrain", {"terrain": {"size": 5, "normals": "facet"}, "camera": TERRAIN_VIEW},
+                          twin={"terrain": {"normals": "vertex"}}),
+    "terrain-no-water": Case("terrain", {"terrain": {"water": False}, "camera": TERRAIN_VIEW},
+                             twin={"terrain": {"water": True}}),
     "sphere-normal-vectors": Case("sphere", {"sphere": SPHERE_COARSE, "display": {"normal_vectors": True, "normal_length": 0.2}},
                                   twin={"display": {"normal_vectors": False}}),
 }

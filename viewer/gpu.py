@@ -58,7 +58,11 @@ class GpuMesh:
         self._vaos = _Vaos(ctx)
         positions = np.asarray(geometry.positions, dtype=np.float32).reshape(-1, 3)
         normals = np.asarray(geometry.normals, dtype=np.float32).reshape(-1, 3)
-        self.vbo = ctx.buffer(np.hstack([positions, normals]).tobytes()) if len(positions) else None
+        self.has_colors = geometry.colors is not None
+        columns = [positions, normals]
+        if self.has_colors:
+            columns.append(np.asarray(geometry.colors, dtype=np.float32).reshape(-1, 3))
+        self.vbo = ctx.buffer(np.hstack(columns).tobytes()) if len(positions) else None
         indices = [d.indices for d in geometry.draws]
         self.ibo = ctx.buffer(np.concatenate(indices).astype(np.uint32).tobytes()) if indices else None
         starts = np.cumsum([0] + [len(i) for i in indices])
@@ -100,11 +104,13 @@ class GpuMesh:
 
     def vao(self, program: moderngl.Program) -> moderngl.VertexArray:
         def make():
-            # A variant that never reads the normal (facet shading) has it optimised away: skip it.
-            if "in_normal" in program:
-                layout = (self.vbo, "3f 3f", "in_position", "in_normal")
-            else:
-                layout = (self.vbo, "3f 3x4", "in_position")
+            # A variant that never reads the normal (facet shading) or the color has it optimised
+            # away: skip those bytes.
+            fmt, names = ["3f"], ["in_position"]
+            for attr in ("in_normal", "in_color") if self.has_colors else ("in_normal",):
+                fmt.append("3f" if attr in program else "3x4")
+                names += [attr] if attr in program else []
+            layout = (self.vbo, " ".join(fmt), *names)
             return self.ctx.vertex_array(program, [layout], index_buffer=self.ibo, index_element_size=4)
 
         return self._vaos.get(program, "mesh", make)

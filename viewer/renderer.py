@@ -38,7 +38,11 @@ class Renderer:
         """The lit-surface program variant for these settings (compiled once, then cached):
         a triangle mesh (mesh.glsl) or GPU-tessellated patches (patch.glsl)."""
         per_primitive = patches or mesh.per_triangle_ids  # a patch's triangles share its gl_PrimitiveID
-        defines = {"COLOR_MODE": 0 if not display.strip_colors else (2 if per_primitive else 1)}
+        if display.strip_colors:
+            color_mode = 2 if per_primitive else 1
+        else:
+            color_mode = 3 if mesh.has_colors and not patches else 0
+        defines = {"COLOR_MODE": color_mode}
         if mesh.flat:
             defines["FLAT"] = 1
         stages = ["vertex_shader", "fragment_shader"]

@@ -87,6 +87,7 @@ class SceneGeometry:
     patches: GpuPatches | None = None
     view_2d: bool = False
     frame: np.ndarray | None = None  # points the camera frames (default: everything drawn)
+    colors: np.ndarray | None = None  # (V, 3) per-vertex colors in [0, 1] (else the display color)
 
     @property
     def n_triangles(self) -> int:
