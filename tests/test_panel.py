@@ -121,3 +121,11 @@ def test_high_dpi_scale_doubles_panel_and_text(offscreen):
     (w1, ((_, y0), (_, y1))), (w2, ((_, z0), (_, z1))) = rects[1.0], rects[2.0]
     assert w2 == 2 * w1
     assert (z1 - z0) == pytest.approx(2 * (y1 - y0), rel=0.15)
+
+
+@pytest.mark.parametrize("scene", sorted(__import__("viewer.scenes", fromlist=["SCENES"]).SCENES))
+def test_every_scene_has_a_working_panel(gui, scene):
+    """Each scene's generated widgets draw (a slider range imgui refuses would assert here)."""
+    image, panel, actions = draw_panel(gui, Settings.default(scene))
+    assert actions == []
+    assert any(key.startswith(scene + ".") for key in panel.item_rects)

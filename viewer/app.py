@@ -204,6 +204,10 @@ class App:
             self.reset_camera()
         elif action.kind == "screenshot":
             self.screenshot()
+        elif action.kind == "randomize_seed":
+            spec = next(sp for sp in specs(type(self.settings.params)) if sp.name == "seed")
+            seed = int(np.random.default_rng().integers(spec.min, spec.max + 1))  # the user asked for chance
+            self.set_value(self.settings.scene, "seed", seed)
         elif action.kind in ("add_point", "remove_point"):
             self.edit_scene(getattr(SCENES[self.settings.scene], action.kind))
 

@@ -108,6 +108,9 @@ class Panel:
         if imgui.collapsing_header(f"{settings.scene} parameters", imgui.TreeNodeFlags_.default_open):
             actions += self._section(settings.scene, settings.params)
             scene = SCENES[settings.scene]
+            if any(sp.name == "seed" for sp in specs(type(settings.params))):
+                if imgui.button("randomize seed"):
+                    actions.append(Action("randomize_seed"))
             if hasattr(scene, "add_point"):
                 if imgui.button("add point"):
                     actions.append(Action("add_point"))
@@ -203,6 +206,9 @@ def _widget(spec: ParamSpec, label: str, value):
         changed, rgb = imgui.color_edit3(label, list(value))
         return changed, tuple(float(c) for c in rgb)
     if spec.type is int:
+        if spec.max - spec.min > 100_000:  # a slider cannot resolve it (and imgui caps slider ranges)
+            changed, v = imgui.input_int(label, value)
+            return changed, min(max(v, int(spec.min)), int(spec.max))
         return imgui.slider_int(label, value, int(spec.min), int(spec.max))
     if spec.type is float:
         return imgui.slider_float(label, value, float(spec.min), float(spec.max), "%.3g")
