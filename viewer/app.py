@@ -316,7 +316,8 @@ class App:
     def _view_transform(self):
         """(matrix world->NDC, view rect in window points) of the 2D view."""
         x0, _, w, h = self.view_viewport()
-        view, proj = camera.matrices_2d(self.settings.camera, self.mesh.center, self.mesh.radius, w / h)
+        view, proj = camera.matrices_2d(self.settings.camera, self.mesh.center, self.mesh.radius, w / h,
+                                        self.mesh.half_extent)
         scale = self.window.buffer_size[0] / max(self.window.size[0], 1)
         return view.astype(np.float64) @ proj.astype(np.float64), (x0 / scale, w / scale, h / scale)
 

@@ -42,12 +42,14 @@ def matrices(cam: CameraParams, center, radius: float, aspect: float) -> tuple[n
     return view, proj
 
 
-def matrices_2d(cam: CameraParams, center, radius: float, aspect: float) -> tuple[np.ndarray, np.ndarray]:
-    """(view, proj) for the 2D view: orthographic, looking down -z at the xy plane. Pan and
-    distance (zoom) work as in 3D; the angles and field of view do not apply."""
+def matrices_2d(cam: CameraParams, center, radius: float, aspect: float, half_extent=None) -> tuple[np.ndarray, np.ndarray]:
+    """(view, proj) for the 2D view: orthographic, looking down -z at the xy plane, fitting the
+    box of `half_extent` (else the bounding circle). Pan and distance (zoom) work as in 3D; the
+    angles and field of view do not apply."""
     target = np.asarray(center, dtype=np.float64) + radius * np.array([cam.pan_x, cam.pan_y, 0.0])
     view = matrix44.create_from_translation(-target, dtype=np.float32)
-    half_h = 1.1 * radius * cam.distance * (1.0 if aspect >= 1 else 1.0 / aspect)
+    hx, hy = (radius, radius) if half_extent is None else (float(half_extent[0]), float(half_extent[1]))
+    half_h = 1.08 * cam.distance * max(hy, hx / aspect)
     half_w = half_h * aspect
     proj = matrix44.create_orthogonal_projection(-half_w, half_w, -half_h, half_h, -radius - 1.0, radius + 1.0,
                                                  dtype=np.float32)

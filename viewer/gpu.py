@@ -68,6 +68,7 @@ class GpuMesh:
         starts = np.cumsum([0] + [len(i) for i in indices])
         self.ranges = [DrawRange(GL_MODES[d.mode], int(s), len(d.indices)) for d, s in zip(geometry.draws, starts)]
         self.center, self.radius = geometry.bounding_sphere()
+        self.half_extent = geometry.half_extent()
         self.flat = geometry.flat
         self.view_2d = geometry.view_2d
         self.per_triangle_ids = all(d.mode == "triangles" for d in geometry.draws)

@@ -65,8 +65,10 @@ class Renderer:
         ctx.clear(depth=1.0)
         ctx.scissor = None
 
-        matrices = camera.matrices_2d if mesh.view_2d else camera.matrices
-        view, proj = matrices(cam, mesh.center, mesh.radius, width / height)
+        if mesh.view_2d:
+            view, proj = camera.matrices_2d(cam, mesh.center, mesh.radius, width / height, mesh.half_extent)
+        else:
+            view, proj = camera.matrices(cam, mesh.center, mesh.radius, width / height)
         surface = dict(u_view=view, u_proj=proj, u_color=display.color, u_wire_color=WIRE_COLOR,
                        u_wire_width=display.wire_width)
         if mesh.ranges:

@@ -111,8 +111,16 @@ class SceneGeometry:
         points = np.concatenate(parts) if parts else np.zeros((0, 3))
         return points if len(points) else np.zeros((1, 3))
 
+    def framed_points(self) -> np.ndarray:
+        return self.all_points() if self.frame is None else np.asarray(self.frame, dtype=np.float64).reshape(-1, 3)
+
+    def half_extent(self) -> np.ndarray:
+        """Half the size of the framed points' bounding box (the 2D view fits it)."""
+        points = self.framed_points()
+        return np.maximum((points.max(axis=0) - points.min(axis=0)) / 2, 1e-6)
+
     def bounding_sphere(self) -> tuple[np.ndarray, float]:
-        points = self.all_points() if self.frame is None else np.asarray(self.frame, dtype=np.float64).reshape(-1, 3)
+        points = self.framed_points()
         lo, hi = points.min(axis=0), points.max(axis=0)
         center = (lo + hi) / 2
         radius = float(np.sqrt(((points - center) ** 2).sum(axis=1).max()))
