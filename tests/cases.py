@@ -83,6 +83,7 @@ CASES = {
                           twin={"terrain": {"normals": "vertex"}}),
     "terrain-no-water": Case("terrain", {"terrain": {"water": False}, "camera": TERRAIN_VIEW},
                              twin={"terrain": {"water": True}}),
+    "terrain-profile": Case("terrain", {"terrain": {"view": "profile", "size": 7}}, twin={"terrain": {"roughness": 0.3}}),
     "sphere-normal-vectors": Case("sphere", {"sphere": SPHERE_COARSE, "display": {"normal_vectors": True, "normal_length": 0.2}},
                                   twin={"display": {"normal_vectors": False}}),
 }

@@ -98,3 +98,9 @@ def test_curve_points_are_dragged_in_the_view_and_added_from_the_panel(driven):
     assert r["moved_points"] == [2]  # only the grabbed point, and the camera stayed put
     assert r["moved_on_screen"] == pytest.approx([30, 20], abs=2.5)
     assert r["points_after_add"] == 6
+
+
+def test_terrain_previews_while_a_slider_moves(driven):
+    _, r = driven
+    assert r["terrain_grid_while_moving"] == "257 x 257"
+    assert r["terrain_grid_at_rest"] == "513 x 513"

@@ -170,7 +170,19 @@ click(app, "curve.add_point")
 results["points_after_add"] = len(app.settings.params.points)
 grab(app, "curve")
 
-# 8. Esc quits
+# 8. terrain: while a slider moves, a 513^2 grid is previewed at 257^2, then built in full
+app.select_scene("terrain")
+frames(app, 2)
+app.set_value("terrain", "size", 9)
+frames(app, 1)
+results["terrain_grid_while_moving"] = app.mesh.stats["grid"]
+import time  # noqa: E402
+
+time.sleep(0.4)
+frames(app, 2)
+results["terrain_grid_at_rest"] = app.mesh.stats["grid"]
+
+# 9. Esc quits
 xdo("key", "Escape")
 frames(app, 3)
 results["closing_after_esc"] = bool(window.is_closing)

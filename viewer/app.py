@@ -31,6 +31,7 @@ from viewer.scenes import SCENES, get_scene
 from viewer.settings import CameraParams, Settings
 
 MESH_CACHE = 8  # built scenes kept on the GPU, so toggling back and forth is instant
+PREVIEW_S = 0.25  # scene parameters unchanged this long: build at full resolution
 DOUBLE_CLICK_S = 0.35
 
 
@@ -66,7 +67,9 @@ class App:
         self.scene_params = {name: cls.Params() for name, cls in SCENES.items()}
         self.scene_params[settings.scene] = settings.params
         self.settings = settings
-        self._good: Settings | None = None  # the settings of the mesh on screen
+        self._good: Settings | None = None  # the settings of the last full build that succeeded
+        self._shown: tuple | None = None  # (scene, params) of the mesh on screen (maybe a preview)
+        self._changed_at = 0.0  # when scene parameters last changed
         self.mesh: GpuMesh | None = None
         self._meshes: OrderedDict[tuple, GpuMesh] = OrderedDict()
         self._drag_button: int | None = None
@@ -89,6 +92,7 @@ class App:
             return False
         if section == self.settings.scene:
             self.scene_params[section] = self.settings.params
+            self._changed_at = time.perf_counter()
         self.status.error = None
         return True
 
@@ -128,26 +132,44 @@ class App:
     # -- geometry ------------------------------------------------------------------------
 
     def _ensure_mesh(self) -> None:
+        """Show the mesh of the current scene parameters. While they keep changing (a slider being
+        dragged) a scene may offer a cheaper preview of them; the full build follows once they
+        have rested for PREVIEW_S."""
         key = (self.settings.scene, self.settings.params)
-        if self.mesh is not None and self._good is not None and key == (self._good.scene, self._good.params):
+        if key == self._shown:
             return
+        scene = SCENES[key[0]]
+        moving = time.perf_counter() - self._changed_at < PREVIEW_S
+        if moving and key not in self._meshes and hasattr(scene, "preview"):
+            preview = (key[0], scene.preview(key[1]))
+            if preview != key:
+                if preview != self._shown and (mesh := self._mesh_for(preview)) is not None:
+                    self.mesh, self._shown = mesh, preview
+                return
+        if (mesh := self._mesh_for(key)) is not None:
+            self.mesh, self._shown, self._good = mesh, key, self.settings
+
+    def _mesh_for(self, key: tuple) -> GpuMesh | None:
+        """A built scene from the cache, or built now; None (and the error shown) if it fails."""
         mesh = self._meshes.get(key)
         if mesh is None:
             try:
                 geometry = get_scene(key[0])().build(key[1])
                 mesh = GpuMesh(self.ctx, geometry)
             except (TesseraError, GeometryError) as exc:
-                return self._build_failed(str(exc))
+                self._build_failed(str(exc))
+                return None
             except Exception as exc:  # a bug must not take the window down
                 traceback.print_exc(file=sys.stderr)
-                return self._build_failed(f"internal error building {key[0]!r}: {type(exc).__name__}: {exc}")
+                self._build_failed(f"internal error building {key[0]!r}: {type(exc).__name__}: {exc}")
+                return None
             self._meshes[key] = mesh
             while len(self._meshes) > MESH_CACHE:
                 _, old = self._meshes.popitem(last=False)
-                old.release()
+                if old is not self.mesh:
+                    old.release()
         self._meshes.move_to_end(key)
-        self.mesh = mesh
-        self._good = self.settings
+        return mesh
 
     def _build_failed(self, message: str) -> None:
         self.status.error = message
@@ -227,6 +249,7 @@ class App:
                 self.status.error = str(exc)
                 return
             self.scene_params[self.settings.scene] = self.settings.params
+            self._changed_at = time.perf_counter()
             self.status.error = None
 
     def screenshot(self) -> Path | None:

@@ -56,15 +56,15 @@ class GpuMesh:
     def __init__(self, ctx: moderngl.Context, geometry: SceneGeometry):
         self.ctx = ctx
         self._vaos = _Vaos(ctx)
-        positions = np.asarray(geometry.positions, dtype=np.float32).reshape(-1, 3)
-        normals = np.asarray(geometry.normals, dtype=np.float32).reshape(-1, 3)
+        positions = np.asarray(geometry.positions).reshape(-1, 3)
         self.has_colors = geometry.colors is not None
-        columns = [positions, normals]
-        if self.has_colors:
-            columns.append(np.asarray(geometry.colors, dtype=np.float32).reshape(-1, 3))
-        self.vbo = ctx.buffer(np.hstack(columns).tobytes()) if len(positions) else None
+        columns = [positions, geometry.normals] + ([geometry.colors] if self.has_colors else [])
+        interleaved = np.empty((len(positions), 3 * len(columns)), dtype=np.float32)  # one copy, no hstack
+        for k, column in enumerate(columns):
+            interleaved[:, 3 * k : 3 * k + 3] = np.asarray(column).reshape(-1, 3)
+        self.vbo = ctx.buffer(interleaved) if len(positions) else None
         indices = [d.indices for d in geometry.draws]
-        self.ibo = ctx.buffer(np.concatenate(indices).astype(np.uint32).tobytes()) if indices else None
+        self.ibo = ctx.buffer(np.concatenate(indices).astype(np.uint32)) if indices else None
         starts = np.cumsum([0] + [len(i) for i in indices])
         self.ranges = [DrawRange(GL_MODES[d.mode], int(s), len(d.indices)) for d, s in zip(geometry.draws, starts)]
         self.center, self.radius = geometry.bounding_sphere()

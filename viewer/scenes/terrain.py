@@ -3,6 +3,7 @@ indexed grid, colored by height and slope, with an optional water plane."""
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -10,14 +11,17 @@ import numpy as np
 from geometry import terrain
 from geometry.terrain import params as T
 from viewer.params import Color, param
-from viewer.scenes.base import Draw, Scene, SceneGeometry
+from viewer.scenes.base import Draw, Lines, Scene, SceneGeometry
 
 EXTENT = 2.0  # the tile spans [-1, 1]^2
+PREVIEW_SIZE = 8  # while a slider moves, grids above 257^2 are previewed at 257^2 (see App)
 
 
 @dataclass(frozen=True)
 class TerrainParams:
     algorithm: str = param("fbm", choices=terrain.ALGORITHMS, help="How the heights are made")
+    view: str = param("surface", choices=("surface", "profile"),
+                      help="The heightfield, or the 1D midpoint-displacement profile with its first levels")
     size: int = param(7, min=T.SIZE_EXP.lo, max=T.SIZE_EXP.hi, step=1, help="n: a (2^n + 1)^2 grid")
     roughness: float = param(0.7, min=0.0, max=1.5, step=0.01,
                              help="H: each octave / level is 2^-H as tall (lower H: rougher)")
@@ -44,9 +48,9 @@ class TerrainParams:
 def terrain_colors(h: np.ndarray, slope_z: np.ndarray, p: TerrainParams) -> np.ndarray:
     """Colors by normalised height h in [-1, 1] and the normal's z (1 = flat), blended smoothly."""
     def band(x, lo, hi):
-        return np.clip((x - lo) / (hi - lo), 0.0, 1.0)[:, None]
+        return np.clip((x - np.float32(lo)) * np.float32(1.0 / (hi - lo)), 0.0, 1.0)[:, None]
 
-    water, sand, grass, rock, snow = (np.asarray(c) for c in (p.water_color, p.sand_color, p.grass_color,
+    water, sand, grass, rock, snow = (np.asarray(c, dtype=np.float32) for c in (p.water_color, p.sand_color, p.grass_color,
                                                                p.rock_color, p.snow_color))
     w = p.water_level
     color = sand + (grass - sand) * band(h, w + 0.03, w + 0.10)
@@ -54,7 +58,7 @@ def terrain_colors(h: np.ndarray, slope_z: np.ndarray, p: TerrainParams) -> np.n
     color = color + (snow - color) * (band(h, 0.70, 0.82) * band(slope_z, 0.45, 0.65))
     color = color + (rock - color) * (1.0 - band(slope_z, 0.40, 0.60))  # steep: bare rock
     below = (h < w)[:, None]
-    return np.where(below, color * 0.55 + water * 0.45, color)  # tinted under the water
+    return np.where(below, color * np.float32(0.55) + water * np.float32(0.45), color)  # tinted under water
 
 
 class TerrainScene(Scene):
@@ -68,9 +72,19 @@ class TerrainScene(Scene):
         "diamond-square": {"terrain": {"algorithm": "diamond-square"}, "camera": VIEW},
         "square-square": {"terrain": {"algorithm": "square-square"}, "camera": VIEW},
         "facet": {"terrain": {"size": 5, "normals": "facet"}, "camera": VIEW},
+        "profile": {"terrain": {"view": "profile", "size": 7}},
     }
 
+    @staticmethod
+    def preview(p: TerrainParams) -> TerrainParams:
+        """A 257^2 stand-in while the parameters keep changing: at 513^2 a rebuild is ~45 ms and
+        a frame ~65 ms on llvmpipe; 257^2 is ~4x cheaper. For diamond-square, fBm and ridged the
+        preview's samples are samples of the full terrain (the lattice hash keeps them in place)."""
+        return dataclasses.replace(p, size=min(p.size, PREVIEW_SIZE))
+
     def build(self, p: TerrainParams) -> SceneGeometry:
+        if p.view == "profile":
+            return _profile_geometry(p)
         kwargs = {"H": p.roughness, "seed": p.seed}
         if p.algorithm in ("fbm", "ridged"):
             kwargs.update(octaves=p.octaves, lacunarity=p.lacunarity, frequency=p.frequency)
@@ -81,9 +95,11 @@ class TerrainScene(Scene):
         n = h.shape[0]
         spacing = EXTENT / (n - 1)
         z = p.height * h
-        positions = terrain.grid_positions(z, spacing, (-EXTENT / 2, -EXTENT / 2))
-        normals = terrain.central_difference_normals(z, spacing)
-        colors = terrain_colors(h.ravel(), normals[:, 2], p)
+        # float32 from the start (positions, central-difference normals): the upload's precision,
+        # and half the memory traffic of float64 at 513^2
+        vertices = terrain.vertex_buffer(z, spacing, (-EXTENT / 2, -EXTENT / 2))
+        positions, normals = vertices[:, :3], vertices[:, 3:]
+        colors = terrain_colors(h.ravel().astype(np.float32), normals[:, 2], p)
         info = {"grid": f"{n} x {n}", "list indices": 6 * (n - 1) ** 2}
         if p.layout == "strips":
             draws = [Draw("triangle_strip", s) for s in terrain.grid_strips(n, n)]
@@ -92,7 +108,39 @@ class TerrainScene(Scene):
             draws = [Draw("triangles", terrain.grid_faces(n, n))]
         if p.water:
             positions, normals, colors, draws = _with_water(positions, normals, colors, draws, p)
-        return SceneGeometry(positions, normals, draws, flat=p.normals == "facet", info=info, colors=colors)
+        half = EXTENT / 2  # frame the tile's box: no pass over every vertex for the bounds
+        frame = np.array([[-half, -half, -p.height], [half, half, p.height]])
+        return SceneGeometry(positions, normals, draws, flat=p.normals == "facet", info=info, colors=colors,
+                             frame=frame)
+
+
+PROFILE_HEIGHT = 0.7  # the profile is drawn normalised to this peak, on a width of 2
+PROFILE_LEVELS = ((1, (0.80, 0.45, 0.40)), (2, (0.85, 0.60, 0.25)), (3, (0.55, 0.60, 0.30)))
+
+
+def _profile_geometry(p: TerrainParams) -> SceneGeometry:
+    """1D midpoint displacement (Fournier, Fussell & Carpenter 1982) with 2^n + 1 points, and the
+    polylines of its first levels: the same seed keys the same midpoints, so each level refines
+    the one before it without moving its points."""
+    lines = []
+    scale = None
+    for levels, color in PROFILE_LEVELS + ((p.size, (0.10, 0.32, 0.80)),):
+        h = terrain.midpoint_profile(min(levels, p.size), H=p.roughness, seed=p.seed)
+        if scale is None:
+            full = terrain.midpoint_profile(p.size, H=p.roughness, seed=p.seed)
+            scale = PROFILE_HEIGHT / max(float(np.abs(full).max()), 1e-12)
+        x = np.linspace(-EXTENT / 2, EXTENT / 2, len(h))
+        pts = np.column_stack([x, h * scale, np.zeros(len(h))])
+        last = levels >= p.size
+        lines.append(Lines(pts, "line_strip", color, 2.2 if last else 1.4))
+        if not last:
+            lines.append(Lines(pts, "points", color, 6.0))
+    if p.water:
+        w = p.water_level * PROFILE_HEIGHT
+        lines.insert(0, Lines([[-EXTENT / 2, w, 0], [EXTENT / 2, w, 0]], "lines", p.water_color, 1.5))
+    frame = np.array([[-EXTENT / 2, -PROFILE_HEIGHT, 0.0], [EXTENT / 2, PROFILE_HEIGHT, 0.0]])
+    info = {"profile points": 2**p.size + 1, "levels": p.size, "heights": f"normalised to +-{PROFILE_HEIGHT}"}
+    return SceneGeometry(np.zeros((0, 3)), np.zeros((0, 3)), [], info=info, lines=lines, view_2d=True, frame=frame)
 
 
 def _with_water(positions, normals, colors, draws, p: TerrainParams):
