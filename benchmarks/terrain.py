@@ -195,7 +195,45 @@ def main(argv=None):
         print(f"  target (gradient fBm faster than the fastest peer): {'met' if ok else 'NOT met'}")
     else:
         print("  no peer installed: pass --peer-python")
+
+    print("\nPart 3: the terrain scene in the viewer (ms, median): build (heights, float32 vertex buffer,")
+    print("  colors) + upload (VBO, IBO), and one 1280x720 single-sampled frame of it on this GL")
+    for row in bench_scene(args.repeat):
+        print("  " + row)
     return 0
+
+
+def bench_scene(repeat: int):
+    try:
+        from viewer.gpu import GpuMesh
+        from viewer.offscreen import OffscreenRenderer
+        from viewer.scenes.terrain import TerrainScene
+        from viewer.settings import Settings
+    except ImportError as exc:
+        yield f"viewer not importable ({exc})"
+        return
+    r = OffscreenRenderer()
+    yield f"{'algorithm':<16}{'grid':>7}{'build':>9}{'upload':>9}{'b + u':>9}{'frame':>9}"
+    for name in ("fbm", "ridged", "diamond-square", "square-square"):
+        for size in (7, 8, 9):
+            s = Settings.default("terrain").with_values("terrain", algorithm=name, size=size)
+            s = s.with_values("render", width=1280, height=720, samples=0)
+            builds, uploads, frames = [], [], []
+            for _ in range(repeat):
+                t0 = time.perf_counter()
+                geometry = TerrainScene().build(s.params)
+                t1 = time.perf_counter()
+                mesh = GpuMesh(r.ctx, geometry)
+                r.ctx.finish()
+                t2 = time.perf_counter()
+                r.draw(mesh, s)
+                t3 = time.perf_counter()
+                mesh.release()
+                builds.append(t1 - t0), uploads.append(t2 - t1), frames.append(t3 - t2)
+            b, u, f = (1e3 * float(np.median(x)) for x in (builds, uploads, frames))
+            n = 2**size + 1
+            yield f"{name:<16}{n:>5}^2{b:>9.1f}{u:>9.1f}{b + u:>9.1f}{f:>9.1f}"
+    r.release()
 
 
 if __name__ == "__main__":

@@ -102,5 +102,5 @@ def test_curve_points_are_dragged_in_the_view_and_added_from_the_panel(driven):
 
 def test_terrain_previews_while_a_slider_moves(driven):
     _, r = driven
-    assert r["terrain_grid_while_moving"] == "257 x 257"
+    assert r["terrain_grid_while_moving"] == "129 x 129"
     assert r["terrain_grid_at_rest"] == "513 x 513"

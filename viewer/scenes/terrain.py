@@ -14,7 +14,7 @@ from viewer.params import Color, param
 from viewer.scenes.base import Draw, Lines, Scene, SceneGeometry
 
 EXTENT = 2.0  # the tile spans [-1, 1]^2
-PREVIEW_SIZE = 8  # while a slider moves, grids above 257^2 are previewed at 257^2 (see App)
+PREVIEW_SIZE = 7  # while a slider moves, grids above 129^2 are previewed at 129^2 (see App)
 
 
 @dataclass(frozen=True)
@@ -77,9 +77,10 @@ class TerrainScene(Scene):
 
     @staticmethod
     def preview(p: TerrainParams) -> TerrainParams:
-        """A 257^2 stand-in while the parameters keep changing: at 513^2 a rebuild is ~45 ms and
-        a frame ~65 ms on llvmpipe; 257^2 is ~4x cheaper. For diamond-square, fBm and ridged the
-        preview's samples are samples of the full terrain (the lattice hash keeps them in place)."""
+        """A 129^2 stand-in while the parameters keep changing. On llvmpipe (2 cores) a 513^2
+        rebuild is 41-54 ms and a frame of it ~63 ms; 257^2 still 10-12 ms + 22-28 ms; 129^2 keeps
+        a slider drag above 30 fps (benchmarks/terrain.py, part 3). For diamond-square, fBm and
+        ridged the preview's samples are samples of the full terrain (the lattice hash keeps them)."""
         return dataclasses.replace(p, size=min(p.size, PREVIEW_SIZE))
 
     def build(self, p: TerrainParams) -> SceneGeometry:
