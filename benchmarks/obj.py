@@ -1,0 +1,127 @@
+"""OBJ reading speed against peers, on files generated here (nothing is downloaded):
+
+  tessera      geometry.io_obj.read_obj: full syntax (v/vt/vn, polygons, groups, errors)
+  bare numpy   the floor: a reader that only knows this file's exact `v` and `f` lines
+  trimesh      trimesh.load(..., file_type="obj", process=False, force="mesh"), if installed
+
+Files: a Loop-subdivided icosphere (10,242 vertices, 20,480 triangles) with per-vertex
+`vt` and `vn`, `f v/vt/vn` corners, a header, `o`, `usemtl` and `s` lines, written
+(a) at full precision (shortest round-trip floats, tessera's writer) and (b) Blender-style
+with 6 decimals; and (c) a quad-dominant polygon file (Catmull-Clark of Spot's cage).
+Prints MB/s (median of --repeat runs) and tessera's ratio to each peer; target >= 100 MB/s.
+
+    /tmp/v/bin/python benchmarks/obj.py [--repeat 15]
+"""
+
+from __future__ import annotations
+
+import argparse
+import io
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
+
+from geometry.io_obj import ObjMesh, format_obj, parse_obj, read_obj  # noqa: E402
+from geometry.primitives import icosphere  # noqa: E402
+from geometry.subdivision import catmull_clark_subdivide, loop_subdivide  # noqa: E402
+
+
+def sphere_obj(precision: int | None) -> bytes:
+    m = loop_subdivide(icosphere(4), 1)
+    p = m.positions
+    n = p / np.linalg.norm(p, axis=1, keepdims=True)
+    uv = np.stack([np.arctan2(n[:, 1], n[:, 0]) / (2 * np.pi) + 0.5, np.arccos(np.clip(n[:, 2], -1, 1)) / np.pi], 1)
+    corners = m.faces.reshape(-1)
+    obj = ObjMesh(
+        positions=p,
+        face_sizes=np.full(m.n_faces, 3, dtype=np.int64),
+        face_vertices=corners,
+        texcoords=np.column_stack([uv, np.zeros(len(uv))]),
+        normals=n,
+        face_texcoords=corners,
+        face_normals=corners,
+        objects=["sphere"],
+        face_objects=np.zeros(m.n_faces, dtype=np.int64),
+        materials=["default"],
+        face_materials=np.zeros(m.n_faces, dtype=np.int64),
+        face_smoothing=np.ones(m.n_faces, dtype=np.int64),
+        mtllibs=["sphere.mtl"],
+    )
+    if precision is None:
+        return format_obj(obj)
+    # Blender's layout: fixed decimals
+    f = lambda rows, kw: "".join(f"{kw} " + " ".join(f"{x:.{precision}f}" for x in r) + "\n" for r in rows.tolist())  # noqa: E731
+    c = (corners + 1).reshape(-1, 3).tolist()
+    faces = "".join("f " + " ".join(f"{i}/{i}/{i}" for i in tri) + "\n" for tri in c)
+    text = "# Blender-style\nmtllib sphere.mtl\no sphere\n" + f(p, "v") + f(uv, "vt") + f(n, "vn")
+    return (text + "usemtl default\ns 1\n" + faces).encode()
+
+
+def polygon_obj() -> bytes:
+    cage = read_obj(REPO / "assets" / "spot" / "spot_control_mesh.obj").to_polymesh()
+    return format_obj(catmull_clark_subdivide(cage, 3), precision=7)  # 11,712 quads
+
+
+def bare_numpy(data: bytes):
+    """Only what these files hold: `v x y z` and `f a/b/c a/b/c a/b/c` (or `f a b c d`)."""
+    lines = data.split(b"\n")
+    v = b" ".join(line[2:] for line in lines if line.startswith(b"v "))
+    f = b" ".join(line[2:] for line in lines if line.startswith(b"f "))
+    positions = np.fromstring(v, sep=" ").reshape(-1, 3)
+    ints = np.fromstring(f.replace(b"/", b" "), dtype=np.int64, sep=" ")
+    per = 3 if b"/" in f[:64] else 1
+    return positions, ints[::per] - 1
+
+
+def median_s(fn, repeat: int) -> float:
+    fn()
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t)
+    return float(np.median(times))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=15)
+    args = ap.parse_args()
+    try:
+        import trimesh
+    except ImportError:
+        trimesh = None
+
+    files = {
+        "sphere v/vt/vn, full precision": sphere_obj(None),
+        "sphere v/vt/vn, 6 decimals": sphere_obj(6),
+        "Spot CC-3 quads, 7 digits": polygon_obj(),
+    }
+    print(f"{'file':34s} {'MB':>5s} {'tessera':>9s} {'bare numpy':>11s} {'trimesh':>9s}   tessera / bare, / trimesh")
+    for name, data in files.items():
+        ours = parse_obj(data)
+        positions, _ = bare_numpy(data)
+        assert np.array_equal(positions, ours.positions)
+        mb = len(data) / 1e6
+        t_ours = median_s(lambda d=data: parse_obj(d), args.repeat)
+        t_bare = median_s(lambda d=data: bare_numpy(d), args.repeat)
+        rates = [mb / t_ours, mb / t_bare]
+        if trimesh is not None:
+            t_tri = median_s(
+                lambda d=data: trimesh.load(io.BytesIO(d), file_type="obj", process=False, force="mesh"),
+                max(3, args.repeat // 3),
+            )
+            rates.append(mb / t_tri)
+        cells = [f"{r:6.0f} MB/s" for r in rates] + (["      n/a"] if trimesh is None else [])
+        ratios = f"{rates[0] / rates[1]:.2f}x" + (f", {rates[0] / rates[2]:.2f}x" if trimesh is not None else ", n/a")
+        print(f"{name:34s} {mb:5.2f} {cells[0]:>9s} {cells[1]:>11s} {cells[2]:>9s}   {ratios}")
+    print("target: tessera >= 100 MB/s on the full syntax")
+
+
+if __name__ == "__main__":
+    main()
