@@ -104,3 +104,11 @@ def test_terrain_previews_while_a_slider_moves(driven):
     _, r = driven
     assert r["terrain_grid_while_moving"] == "129 x 129"
     assert r["terrain_grid_at_rest"] == "513 x 513"
+
+
+def test_a_dropped_obj_opens_in_the_subdivision_scene(driven):
+    _, r = driven
+    scene, mesh, counts = r["after_drop"]
+    assert scene == "subdivision" and mesh.endswith("suzanne.obj")
+    assert counts.startswith("507 /")  # suzanne: 507 vertices (assets/PROVENANCE.md)
+    assert "only .obj files" in r["drop_error"]

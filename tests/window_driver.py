@@ -182,7 +182,15 @@ time.sleep(0.4)
 frames(app, 2)
 results["terrain_grid_at_rest"] = app.mesh.stats["grid"]
 
-# 9. Esc quits
+# 9. a dropped .obj opens in the subdivision scene (the glfw drop callback calls open_files)
+suzanne = str(Path(__file__).resolve().parents[1] / "assets" / "suzanne.obj")
+app.open_files([suzanne])
+frames(app, 3)
+results["after_drop"] = [app.settings.scene, app.settings.params.mesh, app.mesh.stats.get("base V/E/F")]
+app.open_files(["/tmp/picture.png"])
+results["drop_error"] = app.status.error
+
+# 10. Esc quits
 xdo("key", "Escape")
 frames(app, 3)
 results["closing_after_esc"] = bool(window.is_closing)

@@ -120,6 +120,15 @@ class App:
             self._previous_smooth[scene] = self.settings.params.normals
             self.set_value(scene, "normals", "facet")
 
+    def open_files(self, paths) -> None:
+        """Files dropped on the window: the first .obj becomes the subdivision scene's mesh."""
+        objs = [str(p) for p in paths if str(p).lower().endswith(".obj")]
+        if not objs:
+            self.status.error = f"dropped {', '.join(map(str, paths))}: only .obj files can be opened"
+            return
+        self.select_scene("subdivision")
+        self.set_value("subdivision", "mesh", objs[0])
+
     def toggle(self, key: str) -> None:
         self.set_value("display", key, not getattr(self.settings.display, key))
 
@@ -303,6 +312,8 @@ class App:
         w.key_event_func = self._on_key
         w.unicode_char_entered_func = self.input.char
         w.resize_func = lambda width, height: None  # the next frame reads the new sizes
+        # moderngl-window's glfw window has no drop callback: a dropped .obj opens in `subdivision`
+        glfw.set_drop_callback(w._window, lambda _window, paths: self.open_files(paths))
 
     def _in_view(self, x: float) -> bool:
         return not self.panel_visible or x >= self.panel.width

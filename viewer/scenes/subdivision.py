@@ -1,0 +1,143 @@
+"""The `subdivision` scene: a base mesh (built-in or any OBJ file), a scheme and a level; the
+control cage, polygon edges and the mesh checks of the half-edge structure in the stats."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+
+from geometry import primitives
+from geometry.errors import GeometryError
+from geometry.halfedge import mesh_stats
+from geometry.io_obj import read_obj
+from geometry.polymesh import PolyMesh
+from geometry.subdivision import SCHEMES, predict_faces, subdivide_levels
+from viewer.params import param
+from viewer.resources import asset_dir
+from viewer.scenes.base import Lines, Scene, SceneGeometry
+from viewer.scenes.shading import triangle_list_geometry
+
+MAX_FACES = 2_000_000  # the face budget: a level over it is refused before any work
+ASSETS = {
+    "bunny": "bunny.obj",
+    "spot_cage": "spot/spot_control_mesh.obj",
+    "spot": "spot/spot_triangulated.obj",
+    "suzanne": "suzanne.obj",
+    "bob": "bob/bob_tri.obj",
+    "blub": "blub/blub_triangulated.obj",
+}
+BUILT_IN = ("cube", "tetrahedron", "octahedron", "icosahedron", *ASSETS)
+CAGE_COLOR = (0.85, 0.25, 0.15)
+EDGE_COLOR = (0.10, 0.10, 0.12)
+
+
+@dataclass(frozen=True)
+class SubdivisionParams:
+    mesh: str = param("cube", help=f"A built-in mesh ({', '.join(BUILT_IN)}) or the path of an .obj file")
+    scheme: str = param("catmull-clark", choices=SCHEMES, help="Subdivision scheme")
+    level: int = param(2, min=0, max=8, step=1, help="Subdivision steps (refused above the face budget)")
+    cage: bool = param(True, help="Show the control cage (the base mesh's edges)")
+    edges: bool = param(False, help="Show the polygon edges of the result (quads stay quads)")
+    normals: str = param("vertex", choices=("vertex", "facet"), help="Averaged vertex normals or facet normals")
+    up: str = param("y", choices=("y", "z"), help="The up axis of OBJ files (most are y-up; the view is z-up)")
+
+
+def _cube_quads() -> PolyMesh:
+    """The cube of geometry.primitives with its six square faces as quads (Catmull-Clark's classic)."""
+    c = primitives.cube()
+    quads = np.array([(0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5)])
+    return PolyMesh.from_faces(c.positions, quads)
+
+
+@lru_cache(maxsize=16)
+def base_mesh(name: str, stamp: float = 0.0, up: str = "y"):
+    """The base mesh by name or path (stamp: the file's mtime, so an edited file is read again).
+    OBJ files with y up are turned to z up by a rotation of 90° about x (orientation kept)."""
+    if name == "cube":
+        return _cube_quads()
+    if name in ("tetrahedron", "octahedron", "icosahedron"):
+        return getattr(primitives, name)()
+    path = asset_dir() / ASSETS[name] if name in ASSETS else Path(name).expanduser()
+    if name not in ASSETS and path.suffix.lower() != ".obj":
+        raise GeometryError(f"subdivision.mesh={name!r}: not a built-in mesh ({', '.join(BUILT_IN)}) "
+                            "nor an .obj file")
+    mesh = read_obj(path).to_polymesh()
+    if up == "y":
+        x, y, z = mesh.positions.T
+        mesh = PolyMesh(np.column_stack([x, -z, y]), mesh.face_indices, mesh.face_sizes)
+    return mesh
+
+
+def _mesh_key(name: str) -> tuple[str, float]:
+    if name in BUILT_IN:
+        return name, 0.0
+    path = Path(name).expanduser()
+    return str(path), path.stat().st_mtime if path.exists() else 0.0
+
+
+@lru_cache(maxsize=32)
+def subdivided(name: str, stamp: float, up: str, scheme: str, level: int):
+    """Level `level` of `scheme`, built from the cached level below it (so a slider is cheap)."""
+    base = base_mesh(name, stamp, up)
+    if level == 0:
+        return base
+    previous = subdivided(name, stamp, up, scheme, level - 1) if level > 1 else base
+    return next(iter(subdivide_levels(previous, scheme, 1, max_faces=MAX_FACES)))
+
+
+@lru_cache(maxsize=16)
+def base_stats(name: str, stamp: float, up: str) -> dict:
+    """The half-edge checks of the base mesh, for the stats panel (cached: 0.1-0.5 s on big meshes)."""
+    return mesh_stats(base_mesh(name, stamp, up)).summary()
+
+
+def _edges(mesh) -> np.ndarray:
+    """Unique undirected edges of a TriMesh or PolyMesh, as segment endpoints (2K, 3)."""
+    poly = mesh if isinstance(mesh, PolyMesh) else PolyMesh.from_trimesh(mesh)
+    return poly.positions[poly.edges().ravel()]
+
+
+class SubdivisionScene(Scene):
+    name = "subdivision"
+    title = "Subdivision surfaces: Loop, Catmull-Clark, Butterfly, √3"
+    Params = SubdivisionParams
+    presets = {
+        "cube-cc": {},
+        "icosahedron-loop": {"subdivision": {"mesh": "icosahedron", "scheme": "loop", "level": 2}},
+        "spot-cage-cc": {"subdivision": {"mesh": "spot_cage", "level": 2}},
+        "bunny-butterfly": {"subdivision": {"mesh": "bunny", "scheme": "butterfly", "level": 1, "cage": False}},
+        "octahedron-sqrt3": {"subdivision": {"mesh": "octahedron", "scheme": "sqrt3", "level": 2, "edges": True}},
+    }
+
+    def build(self, p: SubdivisionParams) -> SceneGeometry:
+        name, stamp = _mesh_key(p.mesh)
+        base = base_mesh(name, stamp, p.up)
+        faces = predict_faces(p.scheme, base, p.level)
+        if faces > MAX_FACES:
+            raise GeometryError(f"subdivision.level={p.level}: {p.scheme} would make {faces:,} faces, over the "
+                                f"budget of {MAX_FACES:,}")
+        result = subdivided(name, stamp, p.up, p.scheme, p.level)
+        tri = result.to_trimesh() if isinstance(result, PolyMesh) else result
+        stats = base_stats(name, stamp, p.up)
+        e = len(result.edges())
+        nf = result.n_faces
+        info = {
+            "base V/E/F": f"{stats['V']} / {stats['E']} / {stats['F']}",
+            "base χ, genus": f"{stats['χ']}, {stats['genus']}",
+            "boundary loops": stats["boundary loops"],
+            "extraordinary vertices": stats["extraordinary vertices"],
+            "valences": stats["valences"],
+            f"level {p.level} V/E/F": f"{result.n_vertices} / {e} / {nf}",
+            f"level {p.level} χ": result.n_vertices - e + nf,
+            f"level {p.level + 1} would be": f"{predict_faces(p.scheme, base, p.level + 1):,} faces",
+        }
+        geometry = triangle_list_geometry(tri.positions, tri.faces, p.normals, "area", info=info)
+        if p.cage and p.level > 0:
+            geometry.lines.append(Lines(_edges(base), "lines", CAGE_COLOR, 1.4))
+        if p.edges:
+            geometry.lines.append(Lines(_edges(result), "lines", EDGE_COLOR, 1.0))
+        geometry.frame = base.positions
+        return geometry
