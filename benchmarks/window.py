@@ -4,7 +4,8 @@ panel shown and hidden, under the current DISPLAY or a private Xvfb when there i
   orbit      the camera turns a little every frame (dragging): the 3D view is re-drawn each frame
              (single-sampled while it moves, see viewer/progressive.py), panel shown
   hidden     the same with the panel hidden (H): the 3D view takes the whole window
-  panel      orbit minus the same frames without the panel (3D view kept at the same size)
+  panel      the panel alone: building it (imgui, Python) + drawing it (fill + imgui draw data),
+             timed around a glFinish on each side
   still      nothing moves: the refined (MSAA) image is presented, panel shown
   refine     the one frame that re-draws the view with MSAA once it stops moving
 
@@ -42,6 +43,26 @@ def measure(app, frames: int, moving: bool) -> float:
             app._set_camera(orbit.orbit(app.settings.camera, 2.0, 0.0))
         app.frame()
         app.window.swap_buffers()
+        times.append(time.perf_counter() - t)
+    return float(np.median(times) * 1e3)
+
+
+def panel_ms(app, frames: int) -> float:
+    from imgui_bundle import imgui
+
+    w, h = app.window.size
+    fb = app.window.buffer_size
+    times = []
+    for _ in range(frames):
+        app.ctx.finish()
+        t = time.perf_counter()
+        imgui.new_frame()
+        app.panel.draw(app.settings, app.status, float(h))
+        imgui.render()
+        app.ctx.screen.use()
+        app.panel.clear_background(app.gui, fb, fb[0] / max(w, 1))
+        app.gui.render(imgui.get_draw_data())
+        app.ctx.finish()
         times.append(time.perf_counter() - t)
     return float(np.median(times) * 1e3)
 
@@ -84,20 +105,8 @@ def run(frames: int, rounds: int) -> None:
     from viewer.scenes import SCENES
     from viewer.settings import Settings
 
-    class BenchApp(App):
-        pin_view = False  # keep the 3D view right of the (hidden) panel: the panel's cost alone
-
-        def view_viewport(self):
-            if not self.pin_view:
-                return super().view_viewport()
-            shown, self.panel_visible = self.panel_visible, True
-            try:
-                return super().view_viewport()
-            finally:
-                self.panel_visible = shown
-
     window = open_window(SIZE, vsync=False)
-    app = BenchApp(window, Settings.default(next(iter(SCENES))), Path("/tmp"))
+    app = App(window, Settings.default(next(iter(SCENES))), Path("/tmp"))
     print(f"window {SIZE[0]}x{SIZE[1]}, {window.ctx.info['GL_RENDERER']}, MSAA {app.settings.render.samples} when still, "
           f"median of {frames} frames (ms)")
     print(f"{'scene':<10} {'orbit':>8} {'fps':>6} {'hidden':>8} {'panel':>8} {'still':>8} {'refine':>8}")
@@ -106,17 +115,16 @@ def run(frames: int, rounds: int) -> None:
         app.select_scene(name)
         best: dict[str, float] = {}
         for _ in range(rounds):
-            app.panel_visible, app.pin_view = True, False
+            app.panel_visible = True
             row = {"moving": measure(app, frames, moving=True), "still": measure(app, frames, moving=False)}
             app.settings = app.settings.with_values("camera", azimuth=app.settings.camera.azimuth + 1)
             row["refine"] = refine_ms(app)
             app.panel_visible = False
             row["hidden"] = measure(app, frames, moving=True)
-            app.pin_view = True
-            row["pinned"] = measure(app, frames, moving=True)
+            app.panel_visible = True
+            row["panel"] = panel_ms(app, frames)
             best = {k: min(v, best.get(k, v)) for k, v in row.items()}
-        moving, still, refine, hidden = best["moving"], best["still"], best["refine"], best["hidden"]
-        panel = moving - best["pinned"]
+        moving, still, refine, hidden, panel = (best[k] for k in ("moving", "still", "refine", "hidden", "panel"))
         worst, worst_panel = max(worst, moving), max(worst_panel, panel)
         print(f"{name:<10} {moving:>8.2f} {1000 / moving:>6.0f} {hidden:>8.2f} {panel:>8.2f} {still:>8.2f} {refine:>8.2f}")
     print(f"slowest scene while orbiting with the panel: {worst:.2f} ms ({1000 / worst:.0f} fps; target <= 16.7 ms); "

@@ -41,7 +41,8 @@ def draw_panel(gui, settings: Settings, status: PanelStatus = STATUS, frames: in
         imgui.render()
         target.fbo.use()
         ctx.clear(0.3, 0.35, 0.4, 1.0)
-        panel.clear_background(ctx, SIZE)
+        target.fbo.use()
+        panel.clear_background(renderer, SIZE)
         renderer.render(imgui.get_draw_data())
     return target.read(), panel, actions
 

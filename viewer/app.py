@@ -221,7 +221,7 @@ class App:
                            self.view_viewport(), samples, now)
         self.ctx.screen.use()
         if self.panel_visible:
-            self.panel.clear_background(self.ctx, (fb_w, fb_h), fb_w / max(w, 1))
+            self.panel.clear_background(self.gui, (fb_w, fb_h), fb_w / max(w, 1))
             self.gui.render(imgui.get_draw_data())
 
     def apply(self, action: Action) -> None:

@@ -41,6 +41,8 @@ class ImguiRenderer:
             self.program, [(self.vbo, "2f 2f 4f1", "in_pos", "in_uv", "in_color")],
             index_buffer=self.ibo, index_element_size=imgui.INDEX_SIZE,
         )
+        self._solid = ctx.program(**program_sources("solid.glsl"))
+        self._solid_vao = ctx.vertex_array(self._solid, [])
         self.textures: dict[int, moderngl.Texture] = {}
         self._filter = (moderngl.LINEAR, moderngl.LINEAR)
 
@@ -126,6 +128,14 @@ class ImguiRenderer:
             for texture in self.textures.values():
                 texture.filter = wanted
 
+    def fill(self, rect: tuple[int, int, int, int], color) -> None:
+        """Fill a framebuffer rectangle (x, y, w, h in pixels, origin bottom-left) with one color."""
+        self.ctx.viewport = rect
+        self.ctx.disable(moderngl.BLEND | moderngl.DEPTH_TEST)
+        self.ctx.scissor = None
+        self._solid["u_color"].value = tuple(color)
+        self._solid_vao.render(moderngl.TRIANGLES, vertices=3)
+
     @staticmethod
     def _upload(buffer: moderngl.Buffer, address: int, size: int) -> None:
         if size > buffer.size:
@@ -142,5 +152,5 @@ class ImguiRenderer:
             texture.release()
         self.textures.clear()
         imgui.get_io().backend_flags &= ~imgui.BackendFlags_.renderer_has_textures
-        for obj in (self.vao, self.vbo, self.ibo, self.program):
+        for obj in (self.vao, self.vbo, self.ibo, self.program, self._solid_vao, self._solid):
             obj.release()

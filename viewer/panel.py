@@ -73,17 +73,16 @@ class Panel:
         if ui_scale != 1.0:
             style.scale_all_sizes(ui_scale)
             style.font_scale_dpi = ui_scale
-        # The panel's background is a scissored clear (clear_background), not imgui's blended
-        # window quad: on a software rasterizer that halves the panel's cost.
+        # The panel's background is one opaque fill (clear_background), not imgui's blended
+        # window quad: on a software rasterizer that more than halves what the background costs.
         style.set_color_(imgui.Col_.window_bg, imgui.ImVec4(*BACKGROUND, 0.0))
         self.item_rects: dict[str, tuple[tuple[float, float], tuple[float, float]]] = {}
         """Screen rectangles of the widgets drawn last frame, by 'section.key' (tests click them)."""
 
-    def clear_background(self, ctx, framebuffer_size: tuple[int, int], framebuffer_scale: float = 1.0) -> None:
-        """Fill the panel's column of the bound framebuffer with the panel color."""
-        ctx.scissor = (0, 0, int(round(self.width * framebuffer_scale)), framebuffer_size[1])
-        ctx.clear(*BACKGROUND, 1.0)
-        ctx.scissor = None
+    def clear_background(self, gui, framebuffer_size: tuple[int, int], framebuffer_scale: float = 1.0) -> None:
+        """Fill the panel's column of the bound framebuffer with the panel color (`gui`: the
+        ImguiRenderer)."""
+        gui.fill((0, 0, int(round(self.width * framebuffer_scale)), framebuffer_size[1]), BACKGROUND)
 
     def draw(self, settings: Settings, status: PanelStatus, height: float) -> list[Action]:
         actions: list[Action] = []
@@ -156,8 +155,20 @@ class Panel:
         return actions
 
     def _section(self, section: str, obj, cls: type | None = None) -> list[Action]:
+        all_specs = specs(cls or type(obj))
+        colors = [s for s in all_specs if s.type == Color]
+        if len(colors) < 2:
+            return self._widgets(section, obj, all_specs)
+        # several colors (terrain) go into one folded node: rarely edited, and cheaper folded
+        actions = self._widgets(section, obj, [s for s in all_specs if s.type != Color])
+        if imgui.tree_node(f"{section}.colors", "colors"):
+            actions += self._widgets(section, obj, colors)
+            imgui.tree_pop()
+        return actions
+
+    def _widgets(self, section: str, obj, spec_list) -> list[Action]:
         actions = []
-        for spec in specs(cls or type(obj)):
+        for spec in spec_list:
             value = getattr(obj, spec.name)
             if spec.is_list:
                 changed, new = _list_widget(spec, section, value)
