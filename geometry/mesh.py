@@ -106,6 +106,19 @@ def fan_to_triangles(fan: np.ndarray) -> np.ndarray:
     return _drop_repeated(tris)
 
 
+def unique_edges(pairs: np.ndarray, n_vertices: int) -> np.ndarray:
+    """Unique undirected edges of (K, 2) vertex pairs, as sorted (E, 2) int64 rows.
+
+    Each pair becomes one integer lo * V + hi, sorted flat: several times faster than
+    np.unique(axis=0) on rows, which also holds the GIL while it sorts."""
+    pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
+    lo, hi = np.minimum(pairs[:, 0], pairs[:, 1]), np.maximum(pairs[:, 0], pairs[:, 1])
+    n = max(int(n_vertices), int(hi.max()) + 1 if len(hi) else 1)
+    keys = np.sort(lo * n + hi)
+    keys = keys[np.r_[True, keys[1:] != keys[:-1]]] if len(keys) else keys
+    return np.stack([keys // n, keys % n], axis=1)
+
+
 @dataclass(eq=False)
 class TriMesh:
     """An indexed triangle mesh: (V, 3) float64 positions, (F, 3) int64 CCW faces."""
@@ -128,7 +141,7 @@ class TriMesh:
     def edges(self) -> np.ndarray:
         """Unique undirected edges as (E, 2) int64 pairs with the smaller index first."""
         e = self.faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2)
-        return np.unique(np.sort(e, axis=1), axis=0)
+        return unique_edges(e, self.n_vertices)
 
     def euler_characteristic(self) -> int:
         """V - E + F (2 for a closed sphere-like surface, 1 for a disc)."""

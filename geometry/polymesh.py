@@ -14,7 +14,7 @@ from functools import cached_property
 import numpy as np
 
 from .errors import GeometryError
-from .mesh import TriMesh, as_positions
+from .mesh import TriMesh, as_positions, unique_edges
 
 
 def corner_next(face_sizes: np.ndarray) -> np.ndarray:
@@ -167,8 +167,7 @@ class PolyMesh:
         """Unique undirected edges as (E, 2) int64 pairs with the smaller index first."""
         a = self.face_indices
         b = a[self.corner_next]
-        e = np.stack([np.minimum(a, b), np.maximum(a, b)], axis=1)
-        return np.unique(e, axis=0) if len(e) else e.reshape(0, 2)
+        return unique_edges(np.stack([a, b], axis=1), self.n_vertices)
 
     def euler_characteristic(self) -> int:
         """V - E + F."""

@@ -112,3 +112,11 @@ def test_a_dropped_obj_opens_in_the_subdivision_scene(driven):
     assert scene == "subdivision" and mesh.endswith("suzanne.obj")
     assert counts.startswith("507 /")  # suzanne: 507 vertices (assets/PROVENANCE.md)
     assert "only .obj files" in r["drop_error"]
+
+
+def test_a_slow_build_keeps_the_window_drawing_and_shows_progress(driven):
+    _, r = driven
+    assert r["slow_build_status"].startswith("building subdivision")
+    assert r["slow_build_first_frame_s"] < 0.2
+    assert r["slow_build_done"] and r["slow_build_frames"] > 1
+    assert r["slow_build_longest_frame_s"] < 0.2  # frames kept coming while it was built

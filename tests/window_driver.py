@@ -190,7 +190,29 @@ results["after_drop"] = [app.settings.scene, app.settings.params.mesh, app.mesh.
 app.open_files(["/tmp/picture.png"])
 results["drop_error"] = app.status.error
 
-# 10. Esc quits
+# 10. a slow build (bunny, Loop level 4: 1.28M triangles) runs in the background
+app.set_value("subdivision", "mesh", "bunny")
+app.set_value("subdivision", "scheme", "loop")
+frames(app, 3)
+app.set_value("subdivision", "level", 4)
+t0 = time.perf_counter()
+app.frame()
+app.window.swap_buffers()
+results["slow_build_first_frame_s"] = time.perf_counter() - t0
+results["slow_build_status"] = app.status.building
+frame_times, done = [], False
+for _ in range(3000):
+    t1 = time.perf_counter()
+    frames(app, 1)
+    frame_times.append(time.perf_counter() - t1)
+    if "level 4 V/E/F" in app.mesh.stats:
+        done = True
+        break
+results["slow_build_done"] = done
+results["slow_build_frames"] = len(frame_times)
+results["slow_build_longest_frame_s"] = max(frame_times[:-1] or [0.0])  # the last one uploads
+
+# 11. Esc quits
 xdo("key", "Escape")
 frames(app, 3)
 results["closing_after_esc"] = bool(window.is_closing)

@@ -17,6 +17,7 @@ from viewer.settings import CameraParams, DisplayParams, Settings
 
 ERROR_COLOR = imgui.ImVec4(0.95, 0.25, 0.22, 1.0)
 MUTED = imgui.ImVec4(0.65, 0.67, 0.72, 1.0)
+BUILDING_COLOR = imgui.ImVec4(0.95, 0.78, 0.30, 1.0)
 PANEL_WIDTH = 330.0  # points; the 3D view takes the rest of the window
 BACKGROUND = (0.18, 0.18, 0.19)
 LABEL_WIDTH = 112.0  # points kept right of each widget for its label
@@ -54,6 +55,7 @@ class PanelStatus:
     renderer: str = ""
     error: str | None = None
     screenshot: str | None = None
+    building: str | None = None  # a scene build in progress on the worker thread
 
 
 def facet_choice(settings: Settings) -> bool | None:
@@ -99,6 +101,8 @@ class Panel:
         if changed:
             actions.append(Action("scene", value=names[index]))
         imgui.text_colored(MUTED, SCENES[settings.scene].title)
+        if status.building:
+            imgui.text_colored(BUILDING_COLOR, status.building)
         if status.error:
             imgui.push_text_wrap_pos(self.width - 12 * self.ui_scale)
             imgui.text_colored(ERROR_COLOR, status.error)

@@ -21,6 +21,7 @@ from viewer.scenes.base import Lines, Scene, SceneGeometry
 from viewer.scenes.shading import triangle_list_geometry
 
 MAX_FACES = 2_000_000  # the face budget: a level over it is refused before any work
+EDGE_COUNT_FACES = 300_000  # above this the result's edges (for E and χ) are not counted: ~1 s
 ASSETS = {
     "bunny": "bunny.obj",
     "spot_cage": "spot/spot_control_mesh.obj",
@@ -122,16 +123,16 @@ class SubdivisionScene(Scene):
         result = subdivided(name, stamp, p.up, p.scheme, p.level)
         tri = result.to_trimesh() if isinstance(result, PolyMesh) else result
         stats = base_stats(name, stamp, p.up)
-        e = len(result.edges())
         nf = result.n_faces
+        e = len(result.edges()) if nf <= EDGE_COUNT_FACES else None
         info = {
             "base V/E/F": f"{stats['V']} / {stats['E']} / {stats['F']}",
             "base χ, genus": f"{stats['χ']}, {stats['genus']}",
             "boundary loops": stats["boundary loops"],
             "extraordinary vertices": stats["extraordinary vertices"],
             "valences": stats["valences"],
-            f"level {p.level} V/E/F": f"{result.n_vertices} / {e} / {nf}",
-            f"level {p.level} χ": result.n_vertices - e + nf,
+            f"level {p.level} V/E/F": f"{result.n_vertices} / {e if e is not None else '-'} / {nf}",
+            f"level {p.level} χ": result.n_vertices - e + nf if e is not None else "- (large mesh)",
             f"level {p.level + 1} would be": f"{predict_faces(p.scheme, base, p.level + 1):,} faces",
         }
         geometry = triangle_list_geometry(tri.positions, tri.faces, p.normals, "area", info=info)
