@@ -130,3 +130,15 @@ def test_every_scene_has_a_working_panel(gui, scene):
     image, panel, actions = draw_panel(gui, Settings.default(scene))
     assert actions == []
     assert any(key.startswith(scene + ".") for key in panel.item_rects)
+
+
+def test_subdivision_level_slider_stops_at_the_face_budget(gui):
+    """The slider's top is the highest level under the budget, its label the face count."""
+    from viewer.scenes.subdivision import MAX_FACES, SubdivisionScene
+
+    p = Settings.default("subdivision").with_values("subdivision", mesh="bunny", scheme="loop", level=1).params
+    top, text = SubdivisionScene.slider(p, "level")
+    assert 5002 * 4**top <= MAX_FACES < 5002 * 4 ** (top + 1)
+    assert text == f"({5002 * 4:,} faces)"
+    image, _, _ = draw_panel(gui, Settings.default("subdivision"))  # draws with the hint
+    assert image.std() > 10

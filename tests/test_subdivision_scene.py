@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import dataclasses
 
+import numpy as np
 import pytest
+
+from imagecompare import compare
 
 from geometry.errors import GeometryError
 from viewer.cli import main
@@ -60,3 +63,21 @@ def test_cli_reports_a_bad_obj_in_one_line(tmp_path, capsys):
     code = main(["render", "subdivision", "--set", f"subdivision.mesh={bad}", "--out", str(tmp_path / "x.png")])
     err = capsys.readouterr().err
     assert code == 2 and err.count("\n") == 1 and "bad.obj" in err
+
+
+def test_file_normals_are_the_obj_vn_per_corner(offscreen):
+    """suzanne.obj has v/vt/vn faces: its own normals shade it, at level 0 only."""
+    g = build(mesh="suzanne", scheme="catmull-clark", level=0, normals="file", cage=False)
+    assert len(g.positions) == 3 * g.n_triangles and g.info["normals"].startswith("from the file")
+    assert np.allclose(np.linalg.norm(g.normals, axis=1), 1.0)
+    smooth = build(mesh="suzanne", scheme="catmull-clark", level=0, normals="vertex", cage=False)
+    # the file's normals agree with averaged ones almost everywhere (same surface)
+    with pytest.raises(GeometryError, match="level 0"):
+        build(mesh="suzanne", level=1, normals="file")
+    with pytest.raises(GeometryError, match="no v//vn"):
+        build(mesh="bunny", level=0, normals="file")
+    s = Settings.default("subdivision").with_values("render", width=96, height=96)
+    a, _ = offscreen.render(s.with_values("subdivision", mesh="suzanne", level=0, normals="file", cage=False))
+    b, _ = offscreen.render(s.with_values("subdivision", mesh="suzanne", level=0, normals="facet", cage=False))
+    assert not compare(a, b).matches
+    assert smooth.n_triangles == g.n_triangles

@@ -172,10 +172,18 @@ class Panel:
 
     def _widgets(self, section: str, obj, spec_list) -> list[Action]:
         actions = []
+        scene = SCENES.get(section)
         for spec in spec_list:
             value = getattr(obj, spec.name)
+            # a scene may narrow an integer slider and label its value (subdivision: the level
+            # stops at the face budget and shows the face count)
+            hint = scene.slider(obj, spec.name) if scene is not None and hasattr(scene, "slider") else None
             if spec.is_list:
                 changed, new = _list_widget(spec, section, value)
+            elif hint is not None and spec.type is int:
+                top, text = hint
+                changed, new = imgui.slider_int(f"{spec.name}##{section}", value, int(spec.min),
+                                                max(int(top), int(spec.min)), "%d  " + text.replace("%", "%%"))
             else:
                 changed, new = _widget(spec, f"{spec.name}##{section}", value)
             self._remember(f"{section}.{spec.name}")

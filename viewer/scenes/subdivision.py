@@ -14,10 +14,10 @@ from geometry.errors import GeometryError
 from geometry.halfedge import mesh_stats
 from geometry.io_obj import read_obj
 from geometry.polymesh import PolyMesh
-from geometry.subdivision import SCHEMES, predict_faces, subdivide_levels
+from geometry.subdivision import SCHEMES, max_level, predict_faces, subdivide_levels
 from viewer.params import param
 from viewer.resources import asset_dir
-from viewer.scenes.base import Lines, Scene, SceneGeometry
+from viewer.scenes.base import Draw, Lines, Scene, SceneGeometry
 from viewer.scenes.shading import triangle_list_geometry
 
 MAX_FACES = 2_000_000  # the face budget: a level over it is refused before any work
@@ -42,7 +42,8 @@ class SubdivisionParams:
     level: int = param(2, min=0, max=8, step=1, help="Subdivision steps (refused above the face budget)")
     cage: bool = param(True, help="Show the control cage (the base mesh's edges)")
     edges: bool = param(False, help="Show the polygon edges of the result (quads stay quads)")
-    normals: str = param("vertex", choices=("vertex", "facet"), help="Averaged vertex normals or facet normals")
+    normals: str = param("vertex", choices=("vertex", "facet", "file"),
+                         help="Averaged vertex normals, facet normals, or the OBJ file's own normals (level 0)")
     up: str = param("y", choices=("y", "z"), help="The up axis of OBJ files (most are y-up; the view is z-up)")
 
 
@@ -67,9 +68,33 @@ def base_mesh(name: str, stamp: float = 0.0, up: str = "y"):
                             "nor an .obj file")
     mesh = read_obj(path).to_polymesh()
     if up == "y":
-        x, y, z = mesh.positions.T
-        mesh = PolyMesh(np.column_stack([x, -z, y]), mesh.face_indices, mesh.face_sizes)
+        mesh = PolyMesh(_z_up(mesh.positions), mesh.face_indices, mesh.face_sizes)
     return mesh
+
+
+def _z_up(v: np.ndarray) -> np.ndarray:
+    """(x, y, z) -> (x, -z, y): 90° about x, a rotation (determinant +1), so windings stay outward."""
+    x, y, z = np.asarray(v, dtype=np.float64).T
+    return np.column_stack([x, -z, y])
+
+
+def file_normals_geometry(name: str, p) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The base mesh with the normals written in its OBJ file, per corner (the vn of `f v//vn`)."""
+    path = asset_dir() / ASSETS[name] if name in ASSETS else Path(name).expanduser()
+    if name in BUILT_IN and name not in ASSETS:
+        raise GeometryError(f"subdivision.normals=file: {name!r} is built in and has no file; valid: vertex, facet")
+    obj = read_obj(path)
+    corners = obj.to_polymesh().triangulate_corners()
+    vn = obj.face_normals[corners]
+    if (vn < 0).any():
+        raise GeometryError(f"subdivision.normals=file: {path} has faces without normals (no v//vn); "
+                            "valid here: vertex, facet")
+    positions = obj.positions[obj.face_vertices[corners]].reshape(-1, 3)
+    normals = obj.normals[vn].reshape(-1, 3)
+    normals = normals / np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-30)
+    if p.up == "y":
+        positions, normals = _z_up(positions), _z_up(normals)
+    return positions, np.arange(len(positions)).reshape(-1, 3), normals
 
 
 def _mesh_key(name: str) -> tuple[str, float]:
@@ -113,6 +138,19 @@ class SubdivisionScene(Scene):
         "octahedron-sqrt3": {"subdivision": {"mesh": "octahedron", "scheme": "sqrt3", "level": 2, "edges": True}},
     }
 
+    @staticmethod
+    def slider(p: SubdivisionParams, key: str):
+        """The level slider stops at the face budget and shows the level's face count."""
+        if key != "level":
+            return None
+        try:
+            name, stamp = _mesh_key(p.mesh)
+            base = base_mesh(name, stamp, p.up)
+        except (GeometryError, OSError):
+            return None
+        top = max_level(p.scheme, base, MAX_FACES, limit=8)
+        return top, f"({predict_faces(p.scheme, base, p.level):,} faces)"
+
     def build(self, p: SubdivisionParams) -> SceneGeometry:
         name, stamp = _mesh_key(p.mesh)
         base = base_mesh(name, stamp, p.up)
@@ -135,7 +173,15 @@ class SubdivisionScene(Scene):
             f"level {p.level} χ": result.n_vertices - e + nf if e is not None else "- (large mesh)",
             f"level {p.level + 1} would be": f"{predict_faces(p.scheme, base, p.level + 1):,} faces",
         }
-        geometry = triangle_list_geometry(tri.positions, tri.faces, p.normals, "area", info=info)
+        if p.normals == "file":
+            if p.level:
+                raise GeometryError("subdivision.normals=file: the file's normals belong to the base mesh; "
+                                    "use level 0, or vertex / facet normals")
+            positions, faces, normals = file_normals_geometry(name, p)
+            geometry = SceneGeometry(positions, normals, [Draw("triangles", faces)], info=info)
+            info["normals"] = "from the file (vn per corner)"
+        else:
+            geometry = triangle_list_geometry(tri.positions, tri.faces, p.normals, "area", info=info)
         if p.cage and p.level > 0:
             geometry.lines.append(Lines(_edges(base), "lines", CAGE_COLOR, 1.4))
         if p.edges:
