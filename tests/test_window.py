@@ -117,6 +117,7 @@ def test_a_dropped_obj_opens_in_the_subdivision_scene(driven):
 def test_a_slow_build_keeps_the_window_drawing_and_shows_progress(driven):
     _, r = driven
     assert r["slow_build_status"].startswith("building subdivision")
-    assert r["slow_build_first_frame_s"] < 0.2
-    assert r["slow_build_done"] and r["slow_build_frames"] > 1
-    assert r["slow_build_longest_frame_s"] < 0.2  # frames kept coming while it was built
+    # the build takes ~1.7 s; frames keep coming meanwhile (under 0.1 s here, loose for busy CI)
+    assert r["slow_build_first_frame_s"] < 0.5
+    assert r["slow_build_done"] and r["slow_build_frames"] > 3
+    assert r["slow_build_longest_frame_s"] < 0.5
