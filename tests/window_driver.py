@@ -36,12 +36,13 @@ def frames(app: App, n: int = 4) -> None:
 
 
 def settle(app: App) -> None:
-    """Frames until the 3D view has its final, multisampled image (see progressive.py)."""
-    for _ in range(200):
-        if app.view.refined:
+    """Frames until no scene build is pending on the worker thread and the 3D view has its
+    final, multisampled image (see progressive.py)."""
+    for _ in range(2000):
+        if app.view.refined and app._job is None:
             return
         frames(app, 1)
-    raise RuntimeError("the view never refined")
+    raise RuntimeError("the view never settled")
 
 
 def grab(app: App, name: str) -> np.ndarray:
@@ -179,13 +180,19 @@ results["terrain_grid_while_moving"] = app.mesh.stats["grid"]
 import time  # noqa: E402
 
 time.sleep(0.4)
-frames(app, 2)
+for _ in range(500):  # the full build may finish on the worker thread a few frames later
+    frames(app, 1)
+    if app.mesh.stats["grid"] != "129 x 129":
+        break
 results["terrain_grid_at_rest"] = app.mesh.stats["grid"]
 
 # 9. a dropped .obj opens in the subdivision scene (the glfw drop callback calls open_files)
 suzanne = str(Path(__file__).resolve().parents[1] / "assets" / "suzanne.obj")
 app.open_files([suzanne])
-frames(app, 3)
+for _ in range(500):
+    frames(app, 1)
+    if "base V/E/F" in app.mesh.stats:
+        break
 results["after_drop"] = [app.settings.scene, app.settings.params.mesh, app.mesh.stats.get("base V/E/F")]
 app.open_files(["/tmp/picture.png"])
 results["drop_error"] = app.status.error

@@ -102,6 +102,8 @@ class TerrainScene(Scene):
         positions, normals = vertices[:, :3], vertices[:, 3:]
         colors = terrain_colors(h.ravel().astype(np.float32), normals[:, 2], p)
         info = {"grid": f"{n} x {n}", "list indices": 6 * (n - 1) ** 2}
+        if p.algorithm == "fbm":
+            info["gain"] = f"lacunarity^-H = {p.lacunarity ** -p.roughness:.3f}"  # Musgrave: amplitude per octave
         if p.layout == "strips":
             draws = [Draw("triangle_strip", s) for s in terrain.grid_strips(n, n)]
             info["strip indices"] = sum(len(d.indices) for d in draws)
