@@ -26,23 +26,14 @@ import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from timing import median_ms  # noqa: E402
 
 from geometry.bezier import bernstein, read_bpt, stack_patches, tessellate  # noqa: E402
 
 TEAPOT = REPO / "assets" / "teapot.bpt"
 LEVELS = (8, 16, 32, 64)
 SIZE = (1280, 720)
-
-
-def _median_ms(fn, frames: int, warmup: int = 3) -> float:
-    for _ in range(warmup):
-        fn()
-    times = []
-    for _ in range(frames):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return float(np.median(times) * 1e3)
 
 
 def numpy_positions(c: np.ndarray, level: int) -> np.ndarray:
@@ -55,8 +46,8 @@ def numpy_positions(c: np.ndarray, level: int) -> np.ndarray:
 
 def bench_numpy(c: np.ndarray, level: int, frames: int) -> dict:
     return {
-        "pos_ms": _median_ms(lambda: numpy_positions(c, level), frames),
-        "full_ms": _median_ms(lambda: tessellate(c, level), frames),
+        "pos_ms": median_ms(lambda: numpy_positions(c, level), frames),
+        "full_ms": median_ms(lambda: tessellate(c, level), frames),
     }
 
 
@@ -103,10 +94,10 @@ def gl_frames(level: int, frames: int) -> dict | None:
     for evaluation in ("gpu", "cpu"):
         s = base.with_values("teapot", tess_level=level, evaluation=evaluation)
         mesh = r.build(s)
-        out[f"{evaluation}_draw"] = _median_ms(lambda: r.draw(mesh, s), frames)
+        out[f"{evaluation}_draw"] = median_ms(lambda: r.draw(mesh, s), frames)
         if evaluation == "gpu":
             msaa = s.with_values("render", samples=min(4, r.ctx.max_samples))
-            out["gpu_msaa"] = _median_ms(lambda: r.draw(mesh, msaa), frames)
+            out["gpu_msaa"] = median_ms(lambda: r.draw(mesh, msaa), frames)
         mesh.release()
 
     cpu = base.with_values("teapot", tess_level=level, evaluation="cpu")
@@ -116,7 +107,7 @@ def gl_frames(level: int, frames: int) -> dict | None:
         r.draw(m, cpu)
         m.release()
 
-    out["cpu_frame"] = _median_ms(rebuild_and_draw, frames)
+    out["cpu_frame"] = median_ms(rebuild_and_draw, frames)
     r.release()
     return out
 

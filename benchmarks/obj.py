@@ -25,6 +25,8 @@ import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from timing import median_ms  # noqa: E402
 
 from geometry.io_obj import ObjMesh, format_obj, parse_obj, read_obj  # noqa: E402
 from geometry.primitives import icosphere  # noqa: E402
@@ -79,13 +81,7 @@ def bare_numpy(data: bytes):
 
 
 def median_s(fn, repeat: int) -> float:
-    fn()
-    times = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return float(np.median(times))
+    return median_ms(fn, repeat) / 1e3
 
 
 def main():

@@ -24,20 +24,11 @@ import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from timing import median_ms  # noqa: E402
 
 SIZE = (1024, 768)
 LEVEL = 6  # icosphere level: 20 * 4^6 = 81920 triangles
-
-
-def _median_ms(frame, frames: int, warmup: int = 5) -> float:
-    for _ in range(warmup):
-        frame()
-    times = []
-    for _ in range(frames):
-        t = time.perf_counter()
-        frame()
-        times.append(time.perf_counter() - t)
-    return float(np.median(times) * 1e3)
 
 
 def bench_tessera(samples: int, frames: int) -> float:
@@ -49,7 +40,7 @@ def bench_tessera(samples: int, frames: int) -> float:
     s = s.with_values("render", width=SIZE[0], height=SIZE[1], samples=samples)
     mesh = r.build(s)
     assert mesh.stats["triangles"] == 20 * 4**LEVEL
-    return _median_ms(lambda: r.draw(mesh, s), frames)
+    return median_ms(lambda: r.draw(mesh, s), frames, warmup=5)
 
 
 BARE_VS = """#version 410 core
@@ -91,7 +82,7 @@ def bench_bare(samples: int, frames: int) -> float:
             ctx.copy_framebuffer(resolve, fbo)
         resolve.read(components=3, alignment=1)
 
-    return _median_ms(frame, frames)
+    return median_ms(frame, frames, warmup=5)
 
 
 def bench_pyrender(samples: int, frames: int) -> float:
@@ -109,7 +100,7 @@ def bench_pyrender(samples: int, frames: int) -> float:
     scene.add(pyrender.PerspectiveCamera(yfov=0.7), pose=pose)
     scene.add(pyrender.DirectionalLight(intensity=3.0), pose=pose)
     r = pyrender.OffscreenRenderer(*SIZE)
-    return _median_ms(lambda: r.render(scene), frames)
+    return median_ms(lambda: r.render(scene), frames, warmup=5)
 
 
 CONTENDERS = {"tessera": bench_tessera, "bare": bench_bare, "pyrender": bench_pyrender}

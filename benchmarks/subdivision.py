@@ -28,6 +28,8 @@ import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from timing import median_ms  # noqa: E402
 
 from geometry.polymesh import PolyMesh  # noqa: E402
 from geometry.primitives import icosphere  # noqa: E402
@@ -45,13 +47,7 @@ def torus(nu=64, nv=32, major=1.0, minor=0.4) -> PolyMesh:
 
 
 def median_s(fn, repeat: int) -> float:
-    fn()
-    times = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return float(np.median(times))
+    return median_ms(fn, repeat) / 1e3
 
 
 def nbytes(mesh) -> int:

@@ -3,10 +3,12 @@
 
 #if defined VERTEX_SHADER
 
+#include "fullscreen.glsl"
+
 out float v_height;
 
 void main() {
-    vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2) * 2.0 - 1.0;
+    vec2 p = fullscreen_corner();
     v_height = p.y * 0.5 + 0.5;
     gl_Position = vec4(p, 1.0, 1.0);  // depth 1.0: the cleared value
 }

@@ -5,13 +5,7 @@
 // vertices on both sides, so there are no cracks.
 
 #if defined VERTEX_SHADER
-
-in vec3 in_position;
-out Control { vec3 pos; } vout;
-
-void main() {
-    vout.pos = in_position;
-}
+#include "patch_vertex.glsl"
 
 #elif defined TESS_CONTROL_SHADER
 

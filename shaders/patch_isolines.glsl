@@ -3,13 +3,7 @@
 // u_swap the lines run along v (u constant) instead of along u.
 
 #if defined VERTEX_SHADER
-
-in vec3 in_position;
-out Control { vec3 pos; } vout;
-
-void main() {
-    vout.pos = in_position;
-}
+#include "patch_vertex.glsl"
 
 #elif defined TESS_CONTROL_SHADER
 

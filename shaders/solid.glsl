@@ -3,8 +3,10 @@
 
 #if defined VERTEX_SHADER
 
+#include "fullscreen.glsl"
+
 void main() {
-    vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2) * 2.0 - 1.0;
+    vec2 p = fullscreen_corner();
     gl_Position = vec4(p, 0.0, 1.0);
 }
 
