@@ -39,7 +39,7 @@ def settle(app: App) -> None:
     """Frames until no scene build is pending on the worker thread and the 3D view has its
     final, multisampled image (see progressive.py)."""
     for _ in range(2000):
-        if app.view.refined and app._job is None:
+        if app.view.refined and not app.builder.pending:
             return
         frames(app, 1)
     raise RuntimeError("the view never settled")

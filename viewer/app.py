@@ -5,13 +5,7 @@ A bad value or a failing build shows its error in the panel and the last good sc
 from __future__ import annotations
 
 import dataclasses
-import sys
-from concurrent.futures import Future, ThreadPoolExecutor
-from concurrent.futures import TimeoutError as FutureTimeout
-from dataclasses import dataclass
 import time
-import traceback
-from collections import OrderedDict
 from datetime import datetime
 from pathlib import Path
 
@@ -21,6 +15,7 @@ from imgui_bundle import imgui
 
 from geometry.errors import GeometryError
 from viewer import camera, orbit
+from viewer.builder import BuildFailed, SceneBuilder
 from viewer.errors import SettingsError, TesseraError
 from viewer.gpu import GpuMesh
 from viewer.imgui_input import ImguiInput
@@ -33,22 +28,8 @@ from viewer.renderer import Renderer
 from viewer.scenes import SCENES, get_scene
 from viewer.settings import CameraParams, Settings
 
-MESH_CACHE = 8  # built scenes kept on the GPU, so toggling back and forth is instant
-SYNC_BUILD_S = 0.03  # a frame waits this long for a build before letting it finish in the background
 PREVIEW_S = 0.25  # scene parameters unchanged this long: build at full resolution
 DOUBLE_CLICK_S = 0.35
-
-
-@dataclass
-class _Job:
-    key: tuple
-    future: Future
-    started: float
-
-
-def _build(key: tuple):
-    """Scene geometry for (scene name, params): pure numpy, safe on the worker thread."""
-    return get_scene(key[0])().build(key[1])
 
 
 class WindowUnavailable(TesseraError):
@@ -86,10 +67,8 @@ class App:
         self._good: Settings | None = None  # the settings of the last full build that succeeded
         self._shown: tuple | None = None  # (scene, params) of the mesh on screen (maybe a preview)
         self._changed_at = 0.0  # when scene parameters last changed
-        self._builder = ThreadPoolExecutor(max_workers=1, thread_name_prefix="tessera-build")
-        self._job: _Job | None = None
+        self.builder = SceneBuilder(self.ctx)
         self.mesh: GpuMesh | None = None
-        self._meshes: OrderedDict[tuple, GpuMesh] = OrderedDict()
         self._drag_button: int | None = None
         self._drag_handle: int | None = None
         self._last_click = (0.0, 0.0, 0.0)
@@ -167,7 +146,7 @@ class App:
             return
         scene = SCENES[key[0]]
         moving = time.perf_counter() - self._changed_at < PREVIEW_S
-        if moving and key not in self._meshes and hasattr(scene, "preview"):
+        if moving and not self.builder.cached(key) and hasattr(scene, "preview"):
             preview = (key[0], scene.preview(key[1]))
             if preview != key:
                 if preview != self._shown and (mesh := self._mesh_for(preview)) is not None:
@@ -177,42 +156,15 @@ class App:
             self.mesh, self._shown, self._good = mesh, key, self.settings
 
     def _mesh_for(self, key: tuple) -> GpuMesh | None:
-        """A built scene: from the cache, or built now. Builds run on a worker thread (numpy lets
-        go of the GIL); the frame waits SYNC_BUILD_S for it, so quick builds show at once and a
-        slow one (a high subdivision level) keeps the window drawing, with progress in the panel,
-        until it is done. None while building, or if the build failed (the error is shown)."""
-        mesh = self._meshes.get(key)
-        if mesh is not None:
-            self._meshes.move_to_end(key)
-            return mesh
-        job = self._job
-        if job is None or job.key != key:
-            if job is not None and not job.future.done():
-                return None  # one build at a time: this one starts when that one is done
-            job = self._job = _Job(key, self._builder.submit(_build, key), time.perf_counter())
+        """The built scene, or None while it builds on the worker thread or if it failed."""
         try:
-            geometry = job.future.result(timeout=SYNC_BUILD_S)
-        except FutureTimeout:
-            self.status.building = f"building {key[0]} ... {time.perf_counter() - job.started:.1f} s"
+            mesh = self.builder.mesh(key, keep=self.mesh)
+        except BuildFailed as exc:
+            self._build_failed(str(exc))
             return None
-        except (TesseraError, GeometryError) as exc:
-            return self._failed(str(exc))
-        except Exception as exc:  # a bug must not take the window down
-            traceback.print_exception(exc, file=sys.stderr)
-            return self._failed(f"internal error building {key[0]!r}: {type(exc).__name__}: {exc}")
-        self._job, self.status.building = None, None
-        mesh = GpuMesh(self.ctx, geometry)  # the upload: GL calls stay on this thread
-        self._meshes[key] = mesh
-        while len(self._meshes) > MESH_CACHE:
-            _, old = self._meshes.popitem(last=False)
-            if old is not self.mesh:
-                old.release()
+        finally:
+            self.status.building = self.builder.status
         return mesh
-
-    def _failed(self, message: str) -> None:
-        self._job, self.status.building = None, None
-        self._build_failed(message)
-        return None
 
     def _build_failed(self, message: str) -> None:
         self.status.error = message
@@ -326,10 +278,7 @@ class App:
             n += 1
 
     def release(self) -> None:
-        self._builder.shutdown(wait=True, cancel_futures=True)
-        for mesh in self._meshes.values():
-            mesh.release()
-        self._meshes.clear()
+        self.builder.release()
         self.view.release()
         self.gui.release()
         imgui.destroy_context()

@@ -1,0 +1,100 @@
+"""Scene builds for the window: on a worker thread, cached on the GPU, one at a time.
+
+Scene geometry is pure numpy, and numpy lets go of the GIL in its big loops, so a build runs on
+a worker thread while frames keep coming; the GPU upload (GpuMesh) stays on the GL thread. A
+frame waits SYNC_BUILD_S for a build, so quick ones show at once and a slow one (a high
+subdivision level) finishes in the background with its elapsed time in `status`.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+import traceback
+from collections import OrderedDict
+from concurrent.futures import Future, ThreadPoolExecutor
+from concurrent.futures import TimeoutError as FutureTimeout
+from dataclasses import dataclass
+
+import moderngl
+
+from geometry.errors import GeometryError
+from viewer.errors import TesseraError
+from viewer.gpu import GpuMesh
+from viewer.scenes import get_scene
+
+MESH_CACHE = 8  # built scenes kept on the GPU, so toggling back and forth is instant
+SYNC_BUILD_S = 0.03  # a frame waits this long for a build before letting it finish in the background
+
+
+class BuildFailed(Exception):
+    """A scene could not be built; the message is the one to show."""
+
+
+@dataclass
+class _Job:
+    key: tuple
+    future: Future
+    started: float
+
+
+def _build(key: tuple):
+    """Scene geometry for (scene name, params): pure numpy, safe on the worker thread."""
+    return get_scene(key[0])().build(key[1])
+
+
+class SceneBuilder:
+    def __init__(self, ctx: moderngl.Context):
+        self.ctx = ctx
+        self._meshes: OrderedDict[tuple, GpuMesh] = OrderedDict()
+        self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="tessera-build")
+        self._job: _Job | None = None
+        self.status: str | None = None  # "building <scene> ... 1.2 s" while a build is pending
+
+    @property
+    def pending(self) -> bool:
+        return self._job is not None
+
+    def cached(self, key: tuple) -> bool:
+        return key in self._meshes
+
+    def mesh(self, key: tuple, keep: GpuMesh | None = None) -> GpuMesh | None:
+        """The GpuMesh of (scene, params): cached, or built now; None while it is still building.
+        Raises BuildFailed with a message for the panel. `keep` is never evicted (it is on screen)."""
+        mesh = self._meshes.get(key)
+        if mesh is not None:
+            self._meshes.move_to_end(key)
+            return mesh
+        job = self._job
+        if job is None or job.key != key:
+            if job is not None and not job.future.done():
+                return None  # one build at a time: this one starts when that one is done
+            job = self._job = _Job(key, self._pool.submit(_build, key), time.perf_counter())
+        try:
+            geometry = job.future.result(timeout=SYNC_BUILD_S)
+        except FutureTimeout:
+            self.status = f"building {key[0]} ... {time.perf_counter() - job.started:.1f} s"
+            return None
+        except (TesseraError, GeometryError) as exc:
+            self._done()
+            raise BuildFailed(str(exc)) from None
+        except Exception as exc:  # a bug must not take the window down
+            self._done()
+            traceback.print_exception(exc, file=sys.stderr)
+            raise BuildFailed(f"internal error building {key[0]!r}: {type(exc).__name__}: {exc}") from None
+        self._done()
+        mesh = self._meshes[key] = GpuMesh(self.ctx, geometry)
+        while len(self._meshes) > MESH_CACHE:
+            _, old = self._meshes.popitem(last=False)
+            if old is not keep:
+                old.release()
+        return mesh
+
+    def _done(self) -> None:
+        self._job, self.status = None, None
+
+    def release(self) -> None:
+        self._pool.shutdown(wait=True, cancel_futures=True)
+        for mesh in self._meshes.values():
+            mesh.release()
+        self._meshes.clear()
