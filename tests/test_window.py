@@ -121,3 +121,10 @@ def test_a_slow_build_keeps_the_window_drawing_and_shows_progress(driven):
     assert r["slow_build_first_frame_s"] < 0.5
     assert r["slow_build_done"] and r["slow_build_frames"] > 3
     assert r["slow_build_longest_frame_s"] < 0.5
+
+
+def test_wheel_zooms_right_drag_pans_double_click_reframes(driven):
+    _, r = driven
+    assert r["distance_after_wheel"] == pytest.approx(0.9**3)
+    assert r["pan_after_right_drag"] < 0  # the scene follows the cursor to the right
+    assert r["camera_after_double_click"] == [1.0, 0.0]

@@ -111,6 +111,21 @@ xdo("mouseup", "1")
 frames(app, 2)
 results["azimuth_change"] = app.settings.camera.azimuth - azimuth
 
+# 3b. the wheel zooms, a right-drag pans, a double-click re-frames
+xdo("click", "--repeat", "3", "--delay", "30", "4")  # wheel up
+frames(app, 3)
+results["distance_after_wheel"] = app.settings.camera.distance
+xdo("mousedown", "3")
+frames(app, 2)
+xdo("mousemove_relative", "--", "40", "0")
+frames(app, 3)
+xdo("mouseup", "3")
+frames(app, 2)
+results["pan_after_right_drag"] = app.settings.camera.pan_x
+xdo("click", "--repeat", "2", "--delay", "80", "1")
+frames(app, 3)
+results["camera_after_double_click"] = [app.settings.camera.distance, app.settings.camera.pan_x]
+
 # 4. resize through the X server
 xdo("windowsize", "--sync", wid, "800", "500")
 frames(app, 6)
