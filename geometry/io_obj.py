@@ -500,6 +500,23 @@ def _before(kind_mask_cum, lines, counts):
     return np.repeat(per_line, counts)
 
 
+def _per_face(evs, values, default, face_at: np.ndarray, side: str) -> np.ndarray:
+    """For each face, the value of the last `g`/`o`/`usemtl`/`s` event before it (else `default`).
+    `evs` are (position, ...) with positions on the same scale as `face_at`."""
+    if not evs:
+        return np.full(len(face_at), default, dtype=np.int64)
+    at = np.array([e[0] for e in evs], dtype=np.int64)
+    k = np.searchsorted(at, face_at, side=side) - 1
+    return np.where(k >= 0, np.array(values, dtype=np.int64)[np.maximum(k, 0)], default)
+
+
+def _named(evs, per_face):
+    """Names in order of first appearance, and each face's index into them (-1 before any)."""
+    ids: dict = {}
+    seq = [ids.setdefault(name, len(ids)) for _, name in evs]
+    return list(ids), per_face(evs, seq, -1)
+
+
 def _parse_vectorized(data: bytes, path=None) -> ObjMesh:
     """Tier 2: per-byte array parsing of any line layout."""
     buf = bytearray(data)
@@ -611,21 +628,11 @@ def _parse_vectorized(data: bytes, path=None) -> ObjMesh:
     _resolve(lvt, _before(cum["vt"], l_lines, lsizes), len(texcoords))  # checked like a face's
 
     def per_face(evs, values, default):
-        """The value of the last event before each face line."""
-        if not evs:
-            return np.full(len(f_lines), default, dtype=np.int64)
-        at = np.array([e[0] for e in evs], dtype=np.int64)
-        k = np.searchsorted(at, f_lines) - 1
-        return np.where(k >= 0, np.array(values, dtype=np.int64)[np.maximum(k, 0)], default)
+        return _per_face(evs, values, default, f_lines, "left")  # events at line numbers
 
-    def named(evs):
-        ids = {}
-        seq = [ids.setdefault(name, len(ids)) for _, name in evs]
-        return list(ids), per_face(evs, seq, -1)
-
-    groups, face_groups = named(events[b"g"])
-    objects, face_objects = named(events[b"o"])
-    materials, face_materials = named(events[b"usemtl"])
+    groups, face_groups = _named(events[b"g"], per_face)
+    objects, face_objects = _named(events[b"o"], per_face)
+    materials, face_materials = _named(events[b"usemtl"], per_face)
     smoothing = per_face(events[b"s"], [e[1] for e in events[b"s"]], 0)
     return ObjMesh(
         positions=positions,
@@ -845,20 +852,11 @@ def _parse_blocks(data: bytes, path=None) -> ObjMesh:
     face_sizes = cat(sizes, (), np.int64)
 
     def per_face(evs, values, default):
-        if not evs:
-            return np.full(n_faces, default, dtype=np.int64)
-        at = np.array([e[0] for e in evs], dtype=np.int64)
-        k = np.searchsorted(at, np.arange(n_faces), side="right") - 1
-        return np.where(k >= 0, np.array(values, dtype=np.int64)[np.maximum(k, 0)], default)
+        return _per_face(evs, values, default, np.arange(n_faces), "right")  # events at face counts
 
-    def named(evs):
-        ids = {}
-        seq = [ids.setdefault(name, len(ids)) for _, name in evs]
-        return list(ids), per_face(evs, seq, -1)
-
-    groups, face_groups = named(events[b"g"])
-    objects, face_objects = named(events[b"o"])
-    materials, face_materials = named(events[b"usemtl"])
+    groups, face_groups = _named(events[b"g"], per_face)
+    objects, face_objects = _named(events[b"o"], per_face)
+    materials, face_materials = _named(events[b"usemtl"], per_face)
     return ObjMesh(
         positions=positions,
         face_sizes=face_sizes,
