@@ -13,7 +13,6 @@ import glfw
 import numpy as np
 from imgui_bundle import imgui
 
-from geometry.errors import GeometryError
 from viewer import camera, orbit
 from viewer.builder import BuildFailed, SceneBuilder
 from viewer.errors import SettingsError, TesseraError
@@ -232,7 +231,7 @@ class App:
         """Apply a scene's own edit (add / remove / move a point) to its parameters, validated."""
         try:
             params = edit(self.settings.params)
-        except (TesseraError, GeometryError) as exc:
+        except TesseraError as exc:
             self.status.error = str(exc)
             return
         values = {f.name: getattr(params, f.name) for f in dataclasses.fields(params)}

@@ -18,7 +18,6 @@ from dataclasses import dataclass
 
 import moderngl
 
-from geometry.errors import GeometryError
 from viewer.errors import TesseraError
 from viewer.gpu import GpuMesh
 from viewer.scenes import get_scene
@@ -75,7 +74,7 @@ class SceneBuilder:
         except FutureTimeout:
             self.status = f"building {key[0]} ... {time.perf_counter() - job.started:.1f} s"
             return None
-        except (TesseraError, GeometryError) as exc:
+        except TesseraError as exc:
             self._done()
             raise BuildFailed(str(exc)) from None
         except Exception as exc:  # a bug must not take the window down

@@ -9,7 +9,6 @@ import sys
 import time
 from pathlib import Path
 
-from geometry.errors import GeometryError
 from viewer.errors import SettingsError, TesseraError
 from viewer.settings import SHARED, Settings
 
@@ -211,7 +210,7 @@ def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
         return COMMANDS[args.command](args)
-    except (TesseraError, GeometryError) as exc:
+    except TesseraError as exc:
         print(f"tessera: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

@@ -1,8 +1,10 @@
-"""Errors a user can cause. The CLI prints them on one line and exits 2; the window shows them."""
+"""Errors a user can cause. The CLI prints them on one line and exits 2; the window shows them.
 
+`TesseraError`, the root, is defined in geometry.errors (geometry/ cannot import the viewer)."""
 
-class TesseraError(Exception):
-    """Base of every user-facing error: the message alone must tell what is wrong and what is valid."""
+from geometry.errors import GeometryError, TesseraError
+
+__all__ = ["TesseraError", "GeometryError", "SettingsError", "ContextError"]
 
 
 class SettingsError(TesseraError):

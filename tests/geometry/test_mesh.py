@@ -72,8 +72,13 @@ def test_bad_arrays_rejected(positions, faces, pattern):
         TriMesh(positions, faces)
 
 
-def test_geometry_error_is_value_error():
-    assert issubclass(GeometryError, ValueError)
+def test_geometry_error_is_under_the_one_root_and_not_value_error():
+    # boundaries catch TesseraError only; a stray `except ValueError` must not swallow user errors
+    from geometry.errors import TesseraError
+    from viewer.errors import SettingsError
+
+    assert issubclass(GeometryError, TesseraError) and issubclass(SettingsError, TesseraError)
+    assert not issubclass(GeometryError, ValueError)
 
 
 # --- strips and fans: expected lists written out by hand from the GL rules ---

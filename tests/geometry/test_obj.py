@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from geometry import io_obj
-from geometry.errors import GeometryError
+from geometry.errors import GeometryError, TesseraError
 from geometry.io_obj import ObjError, ObjMesh, format_obj, parse_obj, read_obj, write_obj
 from geometry.mesh import TriMesh
 from geometry.polymesh import PolyMesh
@@ -200,7 +200,7 @@ def test_errors_name_file_line_and_what_is_valid(data, line, pattern):
     with pytest.raises(ObjError, match=pattern) as info:
         parse_obj(data, "bad.obj")
     err = info.value
-    assert isinstance(err, GeometryError) and isinstance(err, ValueError)
+    assert isinstance(err, GeometryError) and isinstance(err, TesseraError)
     assert (err.path, err.line) == ("bad.obj", line)
     assert str(err).startswith(f"bad.obj:{line}: ")
 
