@@ -13,8 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .errors import GeometryError
 from .mesh import as_faces, as_positions
+from .validate import choice
 
 WEIGHTINGS = ("uniform", "area", "angle")
 UP = np.array([0.0, 0.0, 1.0])
@@ -83,9 +83,7 @@ def vertex_normals(positions, faces, weighting="area") -> np.ndarray:
     faces contribute nothing; a vertex with no usable face (isolated, only degenerate
     faces, or normals that cancel) gets (0, 0, 1).
     """
-    if not isinstance(weighting, str) or weighting not in WEIGHTINGS:
-        valid = ", ".join(repr(w) for w in WEIGHTINGS)
-        raise GeometryError(f"weighting must be one of {valid}, got {weighting!r}")
+    choice(weighting, "weighting", WEIGHTINGS)
     p = as_positions(positions)
     f = as_faces(faces, len(p))
     n_v = len(p)

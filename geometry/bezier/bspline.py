@@ -12,13 +12,14 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import GeometryError
-from .curves import as_control_points, as_parameter, int_param
+from ..validate import integer
+from .curves import as_control_points, as_parameter
 
 
 def uniform_knots(n_control: int, degree: int) -> np.ndarray:
     """0, 1, ..., n_control + degree: the uniform (unclamped) knot vector; domain [degree, n_control]."""
-    n = int_param(n_control, "n_control", 1)
-    p = int_param(degree, "degree", 0)
+    n = integer(n_control, "n_control", 1)
+    p = integer(degree, "degree", 0)
     return np.arange(n + p + 1, dtype=np.float64)
 
 
@@ -31,7 +32,7 @@ def de_boor(control, knots, degree: int, t) -> np.ndarray:
     """
     c = as_control_points(control, "control")
     n_pts = len(c)
-    p = int_param(degree, "degree", 0, n_pts - 1)
+    p = integer(degree, "degree", 0, n_pts - 1)
     u = np.asarray(knots, dtype=np.float64)
     if u.shape != (n_pts + p + 1,) or not np.isfinite(u).all() or (np.diff(u) < 0).any():
         raise GeometryError(

@@ -13,56 +13,26 @@ array, and the result has shape t.shape + (d,).
 
 from __future__ import annotations
 
-from numbers import Integral, Real
-
 import numpy as np
 
 from ..errors import GeometryError
+from ..validate import all_finite, float_array, integer, number
 
 
 def as_control_points(points, name: str = "points") -> np.ndarray:
     """Return `points` as an (n + 1, d) float64 array of finite values, or raise GeometryError."""
-    try:
-        p = np.asarray(points, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise GeometryError(f"{name} must be an (n + 1, d) array of numbers: {exc}") from None
+    p = float_array(points, name, "an (n + 1, d) array")
     if p.ndim != 2 or p.shape[0] < 1 or p.shape[1] < 1:
         raise GeometryError(f"{name} must have shape (n + 1, d) with n >= 0 and d >= 1, got {p.shape}")
-    bad = ~np.isfinite(p).all(axis=1)
-    if bad.any():
-        i = int(np.flatnonzero(bad)[0])
-        raise GeometryError(f"{name}[{i}] = {tuple(p[i].tolist())} is not finite")
-    return p
+    return all_finite(p, name)
 
 
 def as_parameter(t, name: str = "t") -> np.ndarray:
     """Return `t` as a float64 array (any shape) of finite values, or raise GeometryError."""
-    try:
-        a = np.asarray(t, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise GeometryError(f"{name} must be a number or an array of numbers: {exc}") from None
+    a = float_array(t, name, "a number or an array")
     if not np.isfinite(a).all():
         raise GeometryError(f"{name} must be finite, got a non-finite value")
     return a
-
-
-def int_param(value, name: str, lo: int, hi: int | None = None) -> int:
-    """An integer parameter in lo..hi (hi None: no upper bound), or GeometryError."""
-    if (
-        isinstance(value, bool)
-        or not isinstance(value, Integral)
-        or value < lo
-        or (hi is not None and value > hi)
-    ):
-        valid = f"{lo}..{hi}" if hi is not None else f">= {lo}"
-        raise GeometryError(f"{name} must be an integer {valid}, got {value!r}")
-    return int(value)
-
-
-def scalar_param(value, name: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, Real) or not np.isfinite(value):
-        raise GeometryError(f"{name} must be a finite number, got {value!r}")
-    return float(value)
 
 
 def bernstein(n: int, t, derivative: int = 0) -> np.ndarray:
@@ -73,8 +43,8 @@ def bernstein(n: int, t, derivative: int = 0) -> np.ndarray:
     combination, so the values stay in [0, 1] and sum to 1 up to rounding for
     any degree. A derivative uses d/dt B_i^r = r (B_(i-1)^(r-1) - B_i^(r-1)).
     """
-    n = int_param(n, "degree", 0)
-    k = int_param(derivative, "derivative", 0)
+    n = integer(n, "degree")
+    k = integer(derivative, "derivative")
     t = as_parameter(t)
     if k > n:
         return np.zeros(t.shape + (n + 1,))
@@ -133,7 +103,7 @@ def hodograph(points, k: int = 1) -> np.ndarray:
     A degree-n curve gives n + 1 - k points; past the degree the derivative is the zero curve, one point.
     """
     p = as_control_points(points)
-    k = int_param(k, "k", 0)
+    k = integer(k, "k")
     for _ in range(k):
         n = len(p) - 1
         if n == 0:
@@ -148,7 +118,7 @@ def split(points, t: float = 0.5) -> tuple[np.ndarray, np.ndarray]:
     The left curve's points are the first point of each de Casteljau level, the
     right curve's the last point of each level in reverse; both share C(t).
     """
-    t = scalar_param(t, "t")
+    t = number(t, "t")
     levels = de_casteljau(points, t)
     left = np.array([lv[0] for lv in levels])
     right = np.array([lv[-1] for lv in reversed(levels)])
@@ -161,7 +131,7 @@ def elevate(points, times: int = 1) -> np.ndarray:
     b'_i = (i / (n + 1)) b_(i-1) + (1 - i / (n + 1)) b_i, i = 0..n + 1.
     """
     p = as_control_points(points)
-    for _ in range(int_param(times, "times", 0)):
+    for _ in range(integer(times, "times")):
         n = len(p) - 1
         a = (np.arange(1, n + 1) / (n + 1))[:, None]
         p = np.concatenate([p[:1], a * p[:-1] + (1.0 - a) * p[1:], p[-1:]])

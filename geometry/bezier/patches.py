@@ -26,7 +26,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import GeometryError
-from .curves import as_parameter, bernstein, int_param
+from ..validate import all_finite, float_array, integer
+from .curves import as_parameter, bernstein
 
 # |∂u × ∂v| below this times ((degree + 1) · control-net diagonal)^2 counts as zero:
 # far below any real surface's value, far above the rounding left on a collapsed row.
@@ -38,16 +39,10 @@ _FALLBACK_NORMAL = np.array([0.0, 0.0, 1.0])  # only for a patch collapsed to a 
 
 def as_patch(control, name: str = "control") -> np.ndarray:
     """Return an (m + 1, n + 1, d) float64 control grid with m, n >= 1 and finite values, or raise."""
-    try:
-        c = np.asarray(control, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise GeometryError(f"{name} must be an (m + 1, n + 1, d) array of numbers: {exc}") from None
+    c = float_array(control, name, "an (m + 1, n + 1, d) array")
     if c.ndim != 3 or c.shape[0] < 2 or c.shape[1] < 2 or c.shape[2] < 1:
         raise GeometryError(f"{name} must have shape (m + 1, n + 1, d) with degrees m, n >= 1, got {c.shape}")
-    if not np.isfinite(c).all():
-        i, j = np.argwhere(~np.isfinite(c).all(axis=2))[0]
-        raise GeometryError(f"{name}[{i}, {j}] = {tuple(c[i, j].tolist())} is not finite")
-    return c
+    return all_finite(c, name)
 
 
 def _eval(c: np.ndarray, pidx, u: np.ndarray, v: np.ndarray, du: int, dv: int) -> np.ndarray:
@@ -120,7 +115,7 @@ def patch_derivative(control, u, v, du: int = 0, dv: int = 0) -> np.ndarray:
     """∂^(du+dv) S / ∂u^du ∂v^dv at (u, v) (broadcast together); shape + (d,). du = dv = 0 is the point."""
     c = as_patch(control)
     shape, uf, vf = _flat(u, v)
-    out = _eval(c, None, uf, vf, int_param(du, "du", 0), int_param(dv, "dv", 0))
+    out = _eval(c, None, uf, vf, integer(du, "du", 0), integer(dv, "dv", 0))
     return out.reshape(shape + (c.shape[2],))
 
 

@@ -23,7 +23,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import GeometryError
-from .curves import as_control_points, as_parameter, bernstein, int_param
+from ..validate import integer
+from .curves import as_control_points, as_parameter, bernstein
 
 MODES = ("C0", "G1", "C1")
 
@@ -94,6 +95,16 @@ class PiecewiseCubic:
         object.__setattr__(curve, "modes", modes)
         return curve
 
+    def _point(self, value, name: str) -> np.ndarray:
+        """`value` as one point of the curve's dimension, or GeometryError."""
+        try:
+            q = np.asarray(value, dtype=np.float64)
+        except (TypeError, ValueError):
+            q = None
+        if q is None or q.shape != self.points.shape[1:] or not np.isfinite(q).all():
+            raise GeometryError(f"{name} must be {self.points.shape[1]} finite numbers, got {value!r}")
+        return q
+
     @property
     def n_segments(self) -> int:
         return (len(self.points) - 1) // 3
@@ -120,7 +131,7 @@ class PiecewiseCubic:
 
     def sample(self, per_segment: int) -> np.ndarray:
         """k * per_segment + 1 points, uniform in the global parameter, ends included."""
-        m = int_param(per_segment, "per_segment", 1)
+        m = integer(per_segment, "per_segment", 1)
         return self.evaluate(np.linspace(0.0, self.n_segments, self.n_segments * m + 1))
 
     def moved(self, index: int, position) -> PiecewiseCubic:
@@ -133,10 +144,8 @@ class PiecewiseCubic:
         the two end anchors are free. Each handle belongs to one joint only, so
         no other joint changes.
         """
-        i = int_param(index, "index", 0, len(self.points) - 1)
-        q = np.asarray(position, dtype=np.float64)
-        if q.shape != self.points.shape[1:] or not np.isfinite(q).all():
-            raise GeometryError(f"position must be {self.points.shape[1]} finite numbers, got {position!r}")
+        i = integer(index, "index", 0, len(self.points) - 1)
+        q = self._point(position, "position")
         p = self.points.copy()
         if i % 3 == 0:
             lo, hi = max(i - 1, 0), min(i + 1, len(p) - 1)
@@ -161,7 +170,7 @@ class PiecewiseCubic:
         """The curve with interior joint `joint` (1..k-1) switched to `mode` and that mode imposed."""
         if self.n_segments < 2:
             raise GeometryError("a single-segment curve has no interior joint to set a mode on")
-        j = int_param(joint, "joint", 1, self.n_segments - 1)
+        j = integer(joint, "joint", 1, self.n_segments - 1)
         modes = list(self.modes)
         modes[j - 1] = _check_mode(mode, "mode")
         p = self.points.copy()
@@ -174,9 +183,7 @@ class PiecewiseCubic:
         The new outgoing handle mirrors the old end's handle (which satisfies every
         mode); the new end handle sits a third of the way back towards it.
         """
-        q = np.asarray(point, dtype=np.float64)
-        if q.shape != self.points.shape[1:] or not np.isfinite(q).all():
-            raise GeometryError(f"point must be {self.points.shape[1]} finite numbers, got {point!r}")
+        q = self._point(point, "point")
         end, handle = self.points[-1], self.points[-2]
         b1 = 2.0 * end - handle
         b2 = q + (b1 - q) / 3.0
@@ -193,7 +200,7 @@ class PiecewiseCubic:
         """The strongest of "C1", "G1", "C0" that joint (1..k-1) satisfies, to tol times the curve's size."""
         if self.n_segments < 2:
             raise GeometryError("a single-segment curve has no interior joint")
-        j = int_param(joint, "joint", 1, self.n_segments - 1)
+        j = integer(joint, "joint", 1, self.n_segments - 1)
         return joint_continuity(
             self.points[3 * j - 1], self.points[3 * j], self.points[3 * j + 1], tol, self.points
         )

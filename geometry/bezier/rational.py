@@ -22,15 +22,13 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import GeometryError
-from .curves import as_control_points, bernstein, de_casteljau, int_param, scalar_param
+from ..validate import float_array, integer, number
+from .curves import as_control_points, bernstein, de_casteljau
 
 
 def as_weights(weights, n_points: int) -> np.ndarray:
     """(n + 1,) float64 weights, >= 0, with positive end weights, or GeometryError."""
-    try:
-        w = np.asarray(weights, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise GeometryError(f"weights must be numbers: {exc}") from None
+    w = float_array(weights, "weights")
     if w.shape != (n_points,):
         raise GeometryError(f"weights must have shape ({n_points},), one per control point, got {w.shape}")
     bad = ~np.isfinite(w) | (w < 0)
@@ -89,13 +87,13 @@ def rational_de_casteljau(points, weights, t) -> list[np.ndarray]:
 
 def quarter_arc(radius: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
     """The 90° arc from (r, 0) to (0, r): b1 = (r, r) with w1 = √2/2 = cos 45° (Piegl & Tiller ch. 7)."""
-    r = scalar_param(radius, "radius")
+    r = number(radius, "radius")
     return np.array([[r, 0.0], [r, r], [0.0, r]]), np.array([1.0, np.sqrt(0.5), 1.0])
 
 
 def semicircle(radius: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
     """The course's semicircle b0 = (-r, 0), b1 = (0, r) at infinity (w1 = 0), b2 = (r, 0), through (0, r)."""
-    r = scalar_param(radius, "radius")
+    r = number(radius, "radius")
     return np.array([[-r, 0.0], [0.0, r], [r, 0.0]]), np.array([1.0, 0.0, 1.0])
 
 
@@ -106,7 +104,7 @@ def arc(center, radius: float, start: float, sweep: float) -> tuple[np.ndarray, 
     the centre on the bisector, with weight cos(θ/2) (Piegl & Tiller ch. 7).
     """
     c = np.asarray(center, dtype=np.float64).reshape(2)
-    r, a0, th = scalar_param(radius, "radius"), scalar_param(start, "start"), scalar_param(sweep, "sweep")
+    r, a0, th = number(radius, "radius"), number(start, "start"), number(sweep, "sweep")
     if not 0.0 < abs(th) < np.pi:
         raise GeometryError(f"sweep must be in (-π, π) and nonzero for one rational quadratic, got {th!r}")
     half = np.cos(th / 2.0)
@@ -126,8 +124,8 @@ def circle(radius: float = 1.0, center=(0.0, 0.0), arcs: int = 4) -> list[tuple[
     arcs = 2 is two semicircles whose middle points are at infinity (w = 0), the
     directions (0, r) and (0, -r).
     """
-    k = int_param(arcs, "arcs", 2, 64)
-    r = scalar_param(radius, "radius")
+    k = integer(arcs, "arcs", 2, 64)
+    r = number(radius, "radius")
     c = np.asarray(center, dtype=np.float64).reshape(2)
     if k == 2:
         w = np.array([1.0, 0.0, 1.0])

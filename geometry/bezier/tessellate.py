@@ -20,11 +20,13 @@ from functools import lru_cache
 import numpy as np
 
 from ..errors import GeometryError
+from ..grid import grid_triangles
 from ..mesh import TriMesh
-from .curves import bernstein, int_param
+from ..validate import integer
+from .curves import bernstein
 from .patches import as_patch, degenerate_tolerance, limit_normals
 
-MAX_LEVEL = 256
+MAX_TESS_LEVEL = 256
 
 
 def stack_patches(patches) -> np.ndarray:
@@ -52,14 +54,11 @@ def stack_patches(patches) -> np.ndarray:
 def grid_faces(level: int) -> np.ndarray:
     """(2 L^2, 3) int64 triangles of one (L + 1)^2 grid, vertex index iv * (L + 1) + iu; read-only.
 
-    Cell (iv, iu) with corners a = (iv, iu), b = (iv, iu + 1), c = (iv + 1, iu + 1),
-    d = (iv + 1, iu) gives (a, b, c) and (a, c, d): CCW about ∂u × ∂v.
+    `geometry.grid`'s layout with u along a row: cell (iv, iu) gives (a, b, c) and (a, c, d),
+    CCW about ∂u × ∂v.
     """
-    n = int_param(level, "level", 1, MAX_LEVEL)
-    iv, iu = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
-    a = (iv * (n + 1) + iu).ravel()
-    b, c, d = a + 1, a + n + 2, a + n + 1
-    f = np.stack([np.stack([a, b, c], 1), np.stack([a, c, d], 1)], 1).reshape(-1, 3).astype(np.int64)
+    n = integer(level, "level", 1, MAX_TESS_LEVEL)
+    f = grid_triangles(n, n)
     f.setflags(write=False)
     return f
 
@@ -103,7 +102,7 @@ class PatchTessellation:
 @lru_cache(maxsize=32)
 def grid_uv(level: int) -> np.ndarray:
     """((L + 1)^2, 2) parameters (u, v) of one patch grid, row iv * (L + 1) + iu; read-only."""
-    t = np.linspace(0.0, 1.0, int_param(level, "level", 1, MAX_LEVEL) + 1)
+    t = np.linspace(0.0, 1.0, integer(level, "level", 1, MAX_TESS_LEVEL) + 1)
     uu, vv = np.meshgrid(t, t)  # [iv, iu]: u varies along a row
     uv = np.stack([uu.ravel(), vv.ravel()], 1)
     uv.setflags(write=False)
@@ -127,7 +126,7 @@ def tessellate(patches, level: int) -> PatchTessellation:
     c = stack_patches(patches)
     if c.shape[3] != 3:
         raise GeometryError(f"tessellation needs 3D control points, got dimension {c.shape[3]}")
-    lv = int_param(level, "level", 1, MAX_LEVEL)
+    lv = integer(level, "level", 1, MAX_TESS_LEVEL)
     p, m, n = c.shape[0], c.shape[1] - 1, c.shape[2] - 1
     t = np.linspace(0.0, 1.0, lv + 1)
     bu, bu1, bv, bv1 = bernstein(n, t), bernstein(n, t, 1), bernstein(m, t), bernstein(m, t, 1)

@@ -15,6 +15,7 @@ turns heights (times a height scale) into meshes, normals and vertex buffers.
 
 from __future__ import annotations
 
+from ..validate import choice
 from . import params
 from .hash import lattice_hash, pcg, signed_unit
 from .heightfield import (
@@ -46,7 +47,7 @@ ALGORITHMS = tuple(GENERATORS)
 
 def generate(algorithm: str, size_exp: int = 8, **kwargs):
     """Heights in [-1, 1] of `algorithm` (one of ALGORITHMS) on a (2**size_exp + 1)**2 tile."""
-    params.check_choice("algorithm", algorithm, ALGORITHMS)
+    choice(algorithm, "algorithm", ALGORITHMS)
     return GENERATORS[algorithm](size_exp, **kwargs)
 
 

@@ -18,6 +18,7 @@ import math
 import numpy as np
 
 from ..errors import GeometryError
+from ..validate import choice
 from . import params as P
 from .noise import _Octave, gradient_noise, octave_shift, value_noise
 
@@ -34,13 +35,13 @@ def _octave(xs, ys, f, seed, k, basis, amplitude):
 
 def _sample_coords(size_exp, tile, origin, shape, apron):
     n = P.SIZE_EXP.check("size_exp", size_exp)
-    tx, ty = P.check_pair("tile", tile, P.TILE)
-    ox, oy = P.check_pair("origin", origin, P.ORIGIN)
+    tx, ty = P.TILE.check_pair("tile", tile)
+    ox, oy = P.ORIGIN.check_pair("origin", origin)
     a = P.APRON.check("apron", apron)
     if shape is None:
         rows = cols = 2**n + 1
     else:
-        rows, cols = P.check_pair("shape", shape, P.WINDOW)
+        rows, cols = P.WINDOW.check_pair("shape", shape)
     xs = (tx * 2**n + ox - a + np.arange(cols + 2 * a, dtype=np.int64)) * 2.0**-n
     ys = (ty * 2**n + oy - a + np.arange(rows + 2 * a, dtype=np.int64)) * 2.0**-n
     return xs, ys
@@ -70,7 +71,7 @@ def _common(octaves, lacunarity, frequency, seed, basis):
         P.LACUNARITY.check("lacunarity", lacunarity),
         P.FREQUENCY.check("frequency", frequency),
         P.SEED.check("seed", seed),
-        P.check_choice("basis", basis, P.BASES),
+        choice(basis, "basis", P.BASES),
     )
 
 

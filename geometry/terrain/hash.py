@@ -39,6 +39,11 @@ STREAM_DIAMOND = 4
 STREAM_SQUARE = 5
 
 
+def stream_key(stream: int, level: int) -> int:
+    """The `level` key lattice_hash takes for a generator's stream at a level (or octave)."""
+    return (stream << 16) | level
+
+
 def _u32(a) -> np.ndarray:
     # int64 -> uint32 keeps the low 32 bits (two's complement), as GLSL's uint(int) does
     a = np.asarray(a)

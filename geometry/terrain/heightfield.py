@@ -1,11 +1,11 @@
 """Heightfield -> indexed grid mesh, triangle strips, normals and the GPU vertex buffer.
 
 A heightfield z[j, i] (rows j along +y, columns i along +x) becomes vertices
-(x0 + i s, y0 + j s, z[j, i]), vertex index j * cols + i. Each cell (a, b, c, d) =
-((i, j), (i+1, j), (i+1, j+1), (i, j+1)) is split along the a-c diagonal into the CCW
-triangles (a, b, c), (a, c, d), so normals point up (+z). The strip form has one
-GL_TRIANGLE_STRIP per row of cells, (i, j+1), (i, j), (i+1, j+1), (i+1, j), ..., which
-expands (OpenGL 4.6 section 10.1.5) to the same triangles with the same winding.
+(x0 + i s, y0 + j s, z[j, i]), vertex index j * cols + i, connected as `geometry.grid` says:
+each cell (a, b, c, d) = ((i, j), (i+1, j), (i+1, j+1), (i, j+1)) is split along the a-c
+diagonal into the CCW triangles (a, b, c), (a, c, d), so normals point up (+z). The strip
+form has one GL_TRIANGLE_STRIP per row of cells, (i, j+1), (i, j), (i+1, j+1), (i+1, j), ...,
+which expands (OpenGL 4.6 section 10.1.5) to the same triangles with the same winding.
 
 Vertex normals come from central differences of the height, n ~ (-dz/dx, -dz/dy, 1)
 (second order in the spacing; one-sided first order on a border without apron); facet
@@ -18,39 +18,48 @@ from functools import lru_cache
 
 import numpy as np
 
+from .. import grid
 from ..errors import GeometryError
 from ..mesh import StripFanMesh, TriMesh
+from ..validate import all_finite, float_array, integer, positive
 from . import params as P
 
 
 def _as_heights(z, apron=0) -> tuple[np.ndarray, int]:
-    z = np.asarray(z, dtype=np.float64)
+    z = float_array(z, "heights", "a 2-D array")
     a = P.APRON.check("apron", apron)
     if z.ndim != 2 or min(z.shape) < 2 + 2 * a:
         raise GeometryError(f"heights must be a 2-D array with at least {2 + 2 * a} rows and columns, got shape {z.shape}")
-    if not np.isfinite(z).all():
-        j, i = np.argwhere(~np.isfinite(z))[0]
-        raise GeometryError(f"heights[{j}, {i}] = {z[j, i]} is not finite")
-    return z, a
-
-
-def _spacing(spacing) -> float:
-    s = float(spacing)
-    if not (np.isfinite(s) and s > 0):
-        raise GeometryError(f"spacing must be a positive finite number, got {spacing!r}")
-    return s
+    return all_finite(z, "heights", item_ndim=0), a
 
 
 def _interior(z, a):
     return z[a : z.shape[0] - a, a : z.shape[1] - a] if a else z
 
 
+def _fill_xy(v: np.ndarray, origin, s: float) -> None:
+    """Write x0 + i s, y0 + j s into v[j, i, 0] and v[j, i, 1] (v of any float dtype)."""
+    rows, cols = v.shape[:2]
+    v[..., 0] = origin[0] + s * np.arange(cols)
+    v[..., 1] = (origin[1] + s * np.arange(rows))[:, None]
+
+
+def _positions(zi: np.ndarray, s: float, origin) -> np.ndarray:
+    p = np.empty(zi.shape + (3,))
+    _fill_xy(p, origin, s)
+    p[..., 2] = zi
+    return p.reshape(-1, 3)
+
+
+def _vertex_grid(rows, cols) -> tuple[int, int]:
+    if rows < 2 or cols < 2:
+        raise GeometryError(f"a grid mesh needs at least 2 x 2 vertices, got {rows} x {cols}")
+    return int(rows), int(cols)
+
+
 @lru_cache(maxsize=8)
 def _grid_faces(rows: int, cols: int) -> np.ndarray:
-    v = np.arange(rows * cols, dtype=np.int64).reshape(rows, cols)
-    a, b = v[:-1, :-1], v[:-1, 1:]
-    d, c = v[1:, :-1], v[1:, 1:]
-    f = np.stack([a, b, c, a, c, d], axis=-1).reshape(-1, 3)
+    f = grid.grid_triangles(cols - 1, rows - 1)
     f.setflags(write=False)
     return f
 
@@ -60,37 +69,25 @@ def grid_faces(rows: int, cols: int) -> np.ndarray:
 
     Cell (i, j) gives triangles 2 (j (cols-1) + i) and that + 1: (a, b, c), (a, c, d).
     """
-    if rows < 2 or cols < 2:
-        raise GeometryError(f"a grid mesh needs at least 2 x 2 vertices, got {rows} x {cols}")
-    return _grid_faces(int(rows), int(cols))
+    return _grid_faces(*_vertex_grid(rows, cols))
 
 
 @lru_cache(maxsize=8)
 def _grid_strips(rows: int, cols: int) -> tuple:
-    v = np.arange(rows * cols, dtype=np.int64).reshape(rows, cols)
-    s = np.stack([v[1:], v[:-1]], axis=-1).reshape(rows - 1, 2 * cols)
+    s = grid.grid_strips(cols - 1, rows - 1)
     s.setflags(write=False)
     return tuple(s)
 
 
 def grid_strips(rows: int, cols: int) -> list[np.ndarray]:
     """One triangle strip (2 cols indices) per row of cells, same triangles as grid_faces."""
-    if rows < 2 or cols < 2:
-        raise GeometryError(f"a grid mesh needs at least 2 x 2 vertices, got {rows} x {cols}")
-    return list(_grid_strips(int(rows), int(cols)))
+    return list(_grid_strips(*_vertex_grid(rows, cols)))
 
 
 def grid_positions(z, spacing=1.0, origin=(0.0, 0.0), *, apron: int = 0) -> np.ndarray:
     """(rows * cols, 3) float64 vertices (x0 + i s, y0 + j s, z[j, i]) of the interior of z."""
     z, a = _as_heights(z, apron)
-    s = _spacing(spacing)
-    zi = _interior(z, a)
-    rows, cols = zi.shape
-    p = np.empty((rows, cols, 3))
-    p[..., 0] = origin[0] + s * np.arange(cols)
-    p[..., 1] = (origin[1] + s * np.arange(rows))[:, None]
-    p[..., 2] = zi
-    return p.reshape(-1, 3)
+    return _positions(_interior(z, a), positive(spacing, "spacing"), origin)
 
 
 def _gradient(z, a, s, dtype=np.float64):
@@ -138,7 +135,7 @@ def central_difference_normals(z, spacing=1.0, *, apron: int = 0) -> np.ndarray:
     an apron get identical normals along shared borders.
     """
     z, a = _as_heights(z, apron)
-    s = _spacing(spacing)
+    s = positive(spacing, "spacing")
     gx, gy = _gradient(z, a, s)
     n = np.empty(gx.shape + (3,))
     nx, ny, nz = (np.empty_like(gx) for _ in range(3))
@@ -172,7 +169,7 @@ def facet_normals(z, spacing=1.0, *, apron: int = 0) -> np.ndarray:
     (a, b, c): (b - a) x (c - a) = s (z_a - z_b, z_b - z_c, s); (a, c, d): s (z_d - z_c, z_a - z_d, s).
     """
     z, a = _as_heights(z, apron)
-    s = _spacing(spacing)
+    s = positive(spacing, "spacing")
     z = _interior(z, a)
     n = np.empty((z.shape[0] - 1, z.shape[1] - 1, 2, 3))
     for t, comps in enumerate(_facet_components(z, s)):
@@ -183,17 +180,17 @@ def facet_normals(z, spacing=1.0, *, apron: int = 0) -> np.ndarray:
 
 def heightfield_mesh(z, spacing=1.0, origin=(0.0, 0.0), *, apron: int = 0) -> TriMesh:
     """Indexed triangle mesh of the interior of heightfield z (see the module docstring)."""
-    p = grid_positions(z, spacing, origin, apron=apron)
-    rows, cols = np.asarray(z).shape[0] - 2 * apron, np.asarray(z).shape[1] - 2 * apron
-    return TriMesh(p, grid_faces(rows, cols))
+    zi = _interior(*_as_heights(z, apron))
+    return TriMesh(_positions(zi, positive(spacing, "spacing"), origin), grid_faces(*zi.shape))
 
 
 def heightfield_strips(z, spacing=1.0, origin=(0.0, 0.0), *, apron: int = 0) -> StripFanMesh:
     """One triangle strip per row of cells, with central-difference vertex normals."""
-    p = grid_positions(z, spacing, origin, apron=apron)
-    rows, cols = np.asarray(z).shape[0] - 2 * apron, np.asarray(z).shape[1] - 2 * apron
-    n = central_difference_normals(z, spacing, apron=apron)
-    return StripFanMesh(p, strips=grid_strips(rows, cols), normals=n)
+    z, a = _as_heights(z, apron)
+    s = positive(spacing, "spacing")
+    zi = _interior(z, a)
+    n = central_difference_normals(z, s, apron=a)
+    return StripFanMesh(_positions(zi, s, origin), strips=grid_strips(*zi.shape), normals=n)
 
 
 def vertex_buffer(z, spacing=1.0, origin=(0.0, 0.0), *, apron: int = 0, out=None) -> np.ndarray:
@@ -203,15 +200,14 @@ def vertex_buffer(z, spacing=1.0, origin=(0.0, 0.0), *, apron: int = 0, out=None
     the previous result as `out` to refill it in place.
     """
     z, a = _as_heights(z, apron)
-    s = _spacing(spacing)
+    s = positive(spacing, "spacing")
     rows, cols = z.shape[0] - 2 * a, z.shape[1] - 2 * a
     if out is None:
         out = np.empty((rows * cols, 6), dtype=np.float32)
     elif out.shape != (rows * cols, 6) or out.dtype != np.float32:
         raise GeometryError(f"out must be float32 of shape {(rows * cols, 6)}, got {out.dtype} {out.shape}")
     v = out.reshape(rows, cols, 6)
-    v[..., 0] = origin[0] + s * np.arange(cols)
-    v[..., 1] = (origin[1] + s * np.arange(rows))[:, None]
+    _fill_xy(v, origin, s)
     v[..., 2] = _interior(z, a)
     gx, gy = _gradient(z.astype(np.float32), a, np.float32(s), np.float32)
     nx, ny, nz = (np.empty_like(gx) for _ in range(3))
@@ -227,29 +223,33 @@ def facet_vertex_buffer(z, spacing=1.0, origin=(0.0, 0.0), *, apron: int = 0) ->
     the vertices of the indexed form: a renderer can instead shade flat from the indexed
     buffer with a per-fragment normal cross(dFdx(p), dFdy(p)), which is the facet normal.
     """
-    p = grid_positions(z, spacing, origin, apron=apron).astype(np.float32)
-    rows, cols = np.asarray(z).shape[0] - 2 * apron, np.asarray(z).shape[1] - 2 * apron
-    p = p.reshape(rows, cols, 3)
-    a, b, c, d = p[:-1, :-1], p[:-1, 1:], p[1:, 1:], p[1:, :-1]
     zi = _interior(*_as_heights(z, apron))
+    s = positive(spacing, "spacing")
+    rows, cols = zi.shape
+    p = _positions(zi, s, origin).astype(np.float32).reshape(rows, cols, 3)
     out = np.empty((rows - 1, cols - 1, 2, 3, 6), dtype=np.float32)
-    normals = _facet_components(zi, _spacing(spacing), np.float32)
-    for t, corners in enumerate(((a, b, c), (a, c, d))):
-        for k, q in enumerate(corners):
-            out[:, :, t, k, :3] = q
+    # the one cell's triangles over its 2 x 2 corners: corner index 2 dj + di is at offset
+    # (dj, di), so each corner is one shifted slice of p (a gather of all F x 3 would be 1.5x slower)
+    cell = grid.grid_triangles(1, 1)
+    normals = _facet_components(zi, s, np.float32)
+    for t in range(2):
         for k in range(3):
+            dj, di = divmod(int(cell[t, k]), 2)
+            out[:, :, t, k, :3] = p[dj : dj + rows - 1, di : di + cols - 1]
             out[:, :, t, :, 3 + k] = normals[t][k][:, :, None]
     return out.reshape(-1, 6)
 
 
-def extrude_profile(profile, rows: int) -> np.ndarray:
-    """Heightfield (rows, len(profile)) repeating a 1-D profile along y: a ridge of that section."""
-    p = np.asarray(profile, dtype=np.float64)
+def _as_profile(profile) -> np.ndarray:
+    p = float_array(profile, "profile", "a 1-D array")
     if p.ndim != 1 or len(p) < 2:
         raise GeometryError(f"profile must be a 1-D array of at least 2 heights, got shape {p.shape}")
-    if int(rows) < 2:
-        raise GeometryError(f"rows must be >= 2, got {rows}")
-    return np.repeat(p[None, :], int(rows), axis=0)
+    return all_finite(p, "profile", item_ndim=0)
+
+
+def extrude_profile(profile, rows: int) -> np.ndarray:
+    """Heightfield (rows, len(profile)) repeating a 1-D profile along y: a ridge of that section."""
+    return np.repeat(_as_profile(profile)[None, :], integer(rows, "rows", 2), axis=0)
 
 
 def revolve_profile(profile, samples: int) -> np.ndarray:
@@ -259,11 +259,7 @@ def revolve_profile(profile, samples: int) -> np.ndarray:
     the last height continues. A surface of revolution seen as a heightfield: a fractal
     mountain (or, after reflect_above, a volcano).
     """
-    p = np.asarray(profile, dtype=np.float64)
-    if p.ndim != 1 or len(p) < 2:
-        raise GeometryError(f"profile must be a 1-D array of at least 2 heights, got shape {p.shape}")
-    if int(samples) < 2:
-        raise GeometryError(f"samples must be >= 2, got {samples}")
-    t = np.linspace(-1.0, 1.0, int(samples))
+    p = _as_profile(profile)
+    t = np.linspace(-1.0, 1.0, integer(samples, "samples", 2))
     r = np.hypot(t[None, :], t[:, None])
     return np.interp(r, np.linspace(0.0, 1.0, len(p)), p)

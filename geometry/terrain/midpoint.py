@@ -26,18 +26,32 @@ import math
 import numpy as np
 
 from . import params as P
-from .hash import STREAM_DIAMOND, STREAM_PROFILE, STREAM_SQUARE, lattice_hash, signed_unit
+from .hash import STREAM_DIAMOND, STREAM_PROFILE, STREAM_SQUARE, lattice_hash, signed_unit, stream_key
 
 
 def _displacement(seed, xs, ys, stream, level, amplitude):
     """amplitude * (uniform in (-1/2, 1/2)) on the lattice xs (columns) x ys (rows)."""
-    d = signed_unit(lattice_hash(seed, xs[None, :], ys[:, None], (stream << 16) | level))
+    d = signed_unit(lattice_hash(seed, xs[None, :], ys[:, None], stream_key(stream, level)))
     d *= amplitude
     return d
 
 
 def _range(lo: int, hi: int) -> np.ndarray:
     return np.arange(lo, hi + 1, dtype=np.int64)
+
+
+def _level_zero(size_exp, H, seed, tile, apron, h0_of, needs_of, stream):
+    """A 2-D scheme's checked (n, H, seed), its h_0, each axis' index ranges per level (x, y),
+    and the level-0 lattice they start from."""
+    n = P.SIZE_EXP.check("size_exp", size_exp)
+    H = P.H.check("H", H)
+    seed = P.SEED.check("seed", seed)
+    tx, ty = P.TILE.check_pair("tile", tile)
+    apron = P.APRON.check("apron", apron)
+    h0 = h0_of(H)
+    nx, ny = needs_of(n, tx, apron), needs_of(n, ty, apron)
+    g = _displacement(seed, _range(*nx[0]), _range(*ny[0]), stream, 0, h0)
+    return n, H, seed, h0, nx, ny, g
 
 
 # ---------------------------------------------------------------- 1-D profile
@@ -105,14 +119,9 @@ def diamond_square(size_exp: int = 8, *, H: float = 0.7, seed: int = 0, tile=(0,
     than edge points do, so the range still shrinks by 2**-H per level. Tile (tx, ty) covers
     the plane's [tx, tx + 1] x [ty, ty + 1]; `apron` extra samples on every side.
     """
-    n = P.SIZE_EXP.check("size_exp", size_exp)
-    H = P.H.check("H", H)
-    seed = P.SEED.check("seed", seed)
-    tx, ty = P.check_pair("tile", tile, P.TILE)
-    apron = P.APRON.check("apron", apron)
-    h0 = _diamond_h0(H)
-    nx, ny = _diamond_needs(n, tx, apron), _diamond_needs(n, ty, apron)
-    g = _displacement(seed, _range(*nx[0]), _range(*ny[0]), STREAM_DIAMOND, 0, h0)
+    n, H, seed, h0, nx, ny, g = _level_zero(
+        size_exp, H, seed, tile, apron, _diamond_h0, _diamond_needs, STREAM_DIAMOND
+    )
     for k in range(1, n + 1):
         (ax, bx), (ay, by) = nx[k - 1], ny[k - 1]
         d = _displacement(seed, _range(2 * ax, 2 * bx), _range(2 * ay, 2 * by), STREAM_DIAMOND, k, 1.0)
@@ -185,14 +194,9 @@ def square_square(size_exp: int = 8, *, H: float = 0.7, seed: int = 0, tile=(0, 
     only grows by h_k/2 per level. The scheme does not interpolate: a level's points are
     not kept by the next one, and sample i of the tile sits at tile + (i - 1/2) 2**-n.
     """
-    n = P.SIZE_EXP.check("size_exp", size_exp)
-    H = P.H.check("H", H)
-    seed = P.SEED.check("seed", seed)
-    tx, ty = P.check_pair("tile", tile, P.TILE)
-    apron = P.APRON.check("apron", apron)
-    h0 = _square_h0(H)
-    nx, ny = _square_needs(n, tx, apron), _square_needs(n, ty, apron)
-    g = _displacement(seed, _range(*nx[0]), _range(*ny[0]), STREAM_SQUARE, 0, h0)
+    n, H, seed, h0, nx, ny, g = _level_zero(
+        size_exp, H, seed, tile, apron, _square_h0, _square_needs, STREAM_SQUARE
+    )
     for k in range(1, n + 1):
         g = _refine_quarter(g, 1, nx[k - 1][0], nx[k])
         g = _refine_quarter(g, 0, ny[k - 1][0], ny[k])

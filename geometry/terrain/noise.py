@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-from .hash import STREAM_GRADIENT, STREAM_VALUE, lattice_hash, signed_unit
+from .hash import STREAM_GRADIENT, STREAM_VALUE, lattice_hash, signed_unit, stream_key
 
 # 256 gradient directions at angles 2 pi (k + 1/2) / 256, k = the hash's top 8 bits: a
 # fixed set as in Perlin 2002, but dense enough to look isotropic. A coarse set (8
@@ -51,10 +51,6 @@ def fade(t):
     return t * t * t * (t * (t * 6.0 - 15.0) + 10.0)
 
 
-def _key(stream: int, octave: int) -> int:
-    return (stream << 16) | octave
-
-
 def _split(x):
     x = np.asarray(x, dtype=np.float64)
     x0 = np.floor(x)
@@ -69,7 +65,7 @@ def gradient_noise(x, y, seed: int = 0, octave: int = 0) -> np.ndarray:
     """
     ix, u = _split(x)
     iy, v = _split(y)
-    key = _key(STREAM_GRADIENT, octave)
+    key = stream_key(STREAM_GRADIENT, octave)
 
     def corner(dx, dy):
         g = lattice_hash(seed, ix + dx, iy + dy, key) >> _GRADIENT_SHIFT
@@ -86,7 +82,7 @@ def value_noise(x, y, seed: int = 0, octave: int = 0) -> np.ndarray:
     """2-D value noise at lattice coordinates (x, y): hashed values in (-1, 1), quintic blend."""
     ix, u = _split(x)
     iy, v = _split(y)
-    key = _key(STREAM_VALUE, octave)
+    key = stream_key(STREAM_VALUE, octave)
 
     def corner(dx, dy):
         return 2.0 * signed_unit(lattice_hash(seed, ix + dx, iy + dy, key))
@@ -129,13 +125,13 @@ class _Octave:
         self.sv = sv[:, None]
         self.gradient = basis == "gradient"
         if self.gradient:
-            g = lattice_hash(seed, gx, gy, _key(STREAM_GRADIENT, octave)) >> _GRADIENT_SHIFT
+            g = lattice_hash(seed, gx, gy, stream_key(STREAM_GRADIENT, octave)) >> _GRADIENT_SHIFT
             self.gx = GRADIENTS_X[g] * amplitude
             self.gy = GRADIENTS_Y[g] * amplitude
             self.cv0 = ((1.0 - sv) * v)[:, None]
             self.cv1 = (sv * (v - 1.0))[:, None]
         else:
-            self.val = (2.0 * amplitude) * signed_unit(lattice_hash(seed, gx, gy, _key(STREAM_VALUE, octave)))
+            self.val = (2.0 * amplitude) * signed_unit(lattice_hash(seed, gx, gy, stream_key(STREAM_VALUE, octave)))
 
     def evaluate(self, r0, r1, out, tmp, tmp2):
         """Write this octave's noise for grid rows r0:r1 into `out` (tmp, tmp2: scratch)."""

@@ -7,37 +7,7 @@ the CLI and the geometry agree on what is allowed.
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass
-from numbers import Integral, Real
-
-from ..errors import GeometryError
-
-
-@dataclass(frozen=True)
-class Range:
-    """Closed interval [lo, hi] of an int or float parameter."""
-
-    lo: float
-    hi: float
-    integer: bool = False
-
-    def check(self, name: str, value):
-        """Return `value` (as int or float) if it lies in the range, else raise GeometryError."""
-        kind = "an integer" if self.integer else "a number"
-        ok_type = isinstance(value, Integral) if self.integer else isinstance(value, Real)
-        if isinstance(value, bool) or not ok_type:
-            raise GeometryError(f"{name} must be {kind} in {self}, got {value!r}")
-        v = int(value) if self.integer else float(value)
-        if not (math.isfinite(v) and self.lo <= v <= self.hi):
-            raise GeometryError(f"{name} = {value!r} is out of range: valid is {self}")
-        return v
-
-    def __str__(self) -> str:
-        if self.integer:
-            return f"{int(self.lo)}..{int(self.hi)}"
-        return f"[{self.lo:g}, {self.hi:g}]"
-
+from ..validate import Range
 
 SIZE_EXP = Range(4, 10, integer=True)  # grid (2**n + 1)**2
 PROFILE_LEVELS = Range(1, 16, integer=True)  # 1-D profile of 2**levels + 1 points
@@ -77,17 +47,3 @@ PARAMETER_RANGES = {
     "seed": SEED,
 }
 
-
-def check_choice(name: str, value, choices) -> str:
-    if not isinstance(value, str) or value not in choices:
-        valid = ", ".join(repr(c) for c in choices)
-        raise GeometryError(f"{name} must be one of {valid}, got {value!r}")
-    return value
-
-
-def check_pair(name: str, value, rng: Range) -> tuple:
-    try:
-        a, b = value
-    except (TypeError, ValueError):
-        raise GeometryError(f"{name} must be a pair of integers in {rng}, got {value!r}") from None
-    return rng.check(f"{name}[0]", a), rng.check(f"{name}[1]", b)

@@ -146,6 +146,8 @@ def test_evaluation_parameterisation_and_growth():
         (lambda: PiecewiseCubic(np.zeros((7, 2)), ("C1", "C1")), "one mode per interior joint"),
         (lambda: zigzag().moved(10, [0, 0]), "index"),
         (lambda: zigzag().moved(2, [0, 0, 0]), "position"),
+        (lambda: zigzag().moved(2, ["x", 0]), "position must be 2 finite numbers"),
+        (lambda: zigzag().appended([0, np.inf]), "point must be 2 finite numbers"),
         (lambda: zigzag().with_mode(0, "C1"), "joint"),
         (lambda: PiecewiseCubic(np.zeros((4, 2))).without_last(), "only segment"),
     ],

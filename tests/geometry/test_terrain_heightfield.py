@@ -152,6 +152,11 @@ def test_profile_surfaces():
         (lambda: T.central_difference_normals(np.zeros((3, 3)), apron=1), "at least 4 rows"),
         (lambda: T.grid_faces(1, 5), "at least 2 x 2"),
         (lambda: T.extrude_profile([1.0], 3), "profile must be"),
+        (lambda: T.heightfield_mesh([["a", "b"], ["c", "d"]], 1.0), "heights must be a 2-D array of numbers"),
+        (lambda: T.heightfield_mesh(np.zeros((4, 4)), True), "spacing must be a positive"),
+        (lambda: T.extrude_profile([0.0, 1.0], 1), "rows must be an integer >= 2, got 1"),
+        (lambda: T.revolve_profile([0.0, np.nan], 5), r"profile\[1\] = nan is not finite"),
+        (lambda: T.revolve_profile([0.0, 1.0], 4.0), "samples must be an integer >= 2"),
     ],
 )
 def test_heightfield_errors(call, message):
