@@ -12,19 +12,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .connectivity.edges import unique_edges
 from .errors import GeometryError
+from .validate import all_finite, float_array
 
 
 def as_positions(positions, name: str = "positions") -> np.ndarray:
     """Return `positions` as a (V, 3) float64 array of finite values, or raise GeometryError."""
-    p = np.asarray(positions, dtype=np.float64)
+    p = float_array(positions, name)
     if p.ndim != 2 or p.shape[1] != 3:
         raise GeometryError(f"{name} must have shape (V, 3), got {p.shape}")
-    bad = ~np.isfinite(p).all(axis=1)
-    if bad.any():
-        i = int(np.flatnonzero(bad)[0])
-        raise GeometryError(f"{name}[{i}] = {tuple(p[i].tolist())} is not finite")
-    return p
+    return all_finite(p, name)
 
 
 def _as_int64(indices, name: str) -> np.ndarray:
@@ -104,19 +102,6 @@ def fan_to_triangles(fan: np.ndarray) -> np.ndarray:
         return np.zeros((0, 3), dtype=np.int64)
     tris = np.stack([np.full(f.size - 2, f[0]), f[1:-1], f[2:]], axis=1)
     return _drop_repeated(tris)
-
-
-def unique_edges(pairs: np.ndarray, n_vertices: int) -> np.ndarray:
-    """Unique undirected edges of (K, 2) vertex pairs, as sorted (E, 2) int64 rows.
-
-    Each pair becomes one integer lo * V + hi, sorted flat: several times faster than
-    np.unique(axis=0) on rows, which also holds the GIL while it sorts."""
-    pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
-    lo, hi = np.minimum(pairs[:, 0], pairs[:, 1]), np.maximum(pairs[:, 0], pairs[:, 1])
-    n = max(int(n_vertices), int(hi.max()) + 1 if len(hi) else 1)
-    keys = np.sort(lo * n + hi)
-    keys = keys[np.r_[True, keys[1:] != keys[:-1]]] if len(keys) else keys
-    return np.stack([keys // n, keys % n], axis=1)
 
 
 @dataclass(eq=False)

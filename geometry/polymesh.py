@@ -14,27 +14,9 @@ from functools import cached_property
 import numpy as np
 
 from .errors import GeometryError
-from .mesh import TriMesh, as_positions, unique_edges
-
-
-def corner_next(face_sizes: np.ndarray) -> np.ndarray:
-    """For flat corners grouped by face, the index of the next corner of the same face (cyclic)."""
-    n = int(face_sizes.sum())
-    nxt = np.arange(1, n + 1, dtype=np.int64)
-    if n:
-        ends = np.cumsum(face_sizes)
-        nxt[ends - 1] = ends - face_sizes
-    return nxt
-
-
-def corner_prev(face_sizes: np.ndarray) -> np.ndarray:
-    """For flat corners grouped by face, the index of the previous corner of the same face."""
-    n = int(face_sizes.sum())
-    prv = np.arange(-1, n - 1, dtype=np.int64)
-    if n:
-        ends = np.cumsum(face_sizes)
-        prv[ends - face_sizes] = ends - 1
-    return prv
+from .connectivity import corner_face, corner_next, corner_prev, unique_edges
+from .mesh import TriMesh, as_positions
+from .triangulate import newell_vectors, triangulate_corners
 
 
 def _int_array(a, name: str) -> np.ndarray:
@@ -123,7 +105,7 @@ class PolyMesh:
     @cached_property
     def corner_face(self) -> np.ndarray:
         """(C,) the face each corner belongs to."""
-        return np.repeat(np.arange(self.n_faces, dtype=np.int64), self.face_sizes)
+        return corner_face(self.face_sizes)
 
     @cached_property
     def corner_next(self) -> np.ndarray:
@@ -173,33 +155,29 @@ class PolyMesh:
         """V - E + F."""
         return self.n_vertices - len(self.edges()) + self.n_faces
 
+    def area_vectors(self) -> np.ndarray:
+        """(F, 3) each face's Newell vector: the normal of its best-fit plane, twice its area long."""
+        return newell_vectors(self.positions, self.face_indices, self.face_sizes, self.corner_face,
+                              self.corner_next, self.face_offsets)
+
     def triangulate_corners(self) -> np.ndarray:
-        """The fan triangulation as corner indices (into face_indices), (Σ(n_f - 2), 3): use them
-        to carry per-corner data (an OBJ file's vt / vn indices) onto the triangles."""
-        n_tri = self.face_sizes - 2
-        total = int(n_tri.sum())
-        if total == 0:
-            return np.zeros((0, 3), dtype=np.int64)
-        tri_face = np.repeat(np.arange(self.n_faces), n_tri)
-        first_tri = np.cumsum(n_tri) - n_tri
-        k = np.arange(total) - first_tri[tri_face] + 1  # 1 .. n_f - 2 within the face
-        start = self.face_offsets[:-1][tri_face]
-        return np.stack([start, start + k, start + k + 1], axis=1)
+        """Triangles covering each polygon exactly, as corner indices into face_indices,
+        (Σ(n_f - 2), 3): the fan from the first corner where it does not fold over, ear clipping
+        in the best-fit plane where it does (see geometry/triangulate.py). Corner indices let
+        per-corner data (an OBJ file's vt / vn indices) follow the triangles."""
+        return triangulate_corners(self.positions, self.face_indices, self.face_sizes, self.face_offsets,
+                                   self.corner_face, self.corner_next)
 
     def triangulate(self) -> np.ndarray:
-        """Fan triangulation from each face's first corner: (Σ(n_f - 2), 3) int64, winding kept.
-
-        A fan is exact for convex planar polygons; for non-convex or non-planar ones it
-        is one valid choice among several (another diagonal would give another surface).
-        """
+        """(Σ(n_f - 2), 3) int64 vertex triangles with the faces' winding (see triangulate_corners)."""
         return self.face_indices[self.triangulate_corners()]
 
     def to_trimesh(self) -> TriMesh:
-        """Fan-triangulated copy (see `triangulate`); triangles pass through unchanged."""
+        """Triangulated copy (see `triangulate`); triangles pass through unchanged."""
         return TriMesh(self.positions, self.triangulate())
 
     def signed_volume(self) -> float:
-        """Enclosed volume of the fan triangulation (divergence theorem); > 0 for outward faces."""
+        """Enclosed volume of the triangulation (divergence theorem); > 0 for outward faces."""
         return self.to_trimesh().signed_volume()
 
 

@@ -11,12 +11,12 @@ latitude/longitude sphere drawn with triangle strips and fans.
 from __future__ import annotations
 
 from itertools import combinations
-from numbers import Integral, Real
 
 import numpy as np
 
-from .errors import GeometryError
+from .grid import grid_triangles
 from .mesh import StripFanMesh, TriMesh
+from .validate import integer, positive
 
 MAX_ICOSPHERE_LEVEL = 8
 MAX_GRID_CELLS = 4096
@@ -31,18 +31,6 @@ _TETRAHEDRON = np.array(
         (0.951827, -0.215059, -0.050857),
     ]
 )
-
-
-def _int_param(value, name: str, lo: int, hi: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, Integral) or not lo <= value <= hi:
-        raise GeometryError(f"{name} must be an integer in {lo}..{hi}, got {value!r}")
-    return int(value)
-
-
-def _positive(value, name: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, Real) or not 0.0 < value < np.inf:
-        raise GeometryError(f"{name} must be a positive finite number, got {value!r}")
-    return float(value)
 
 
 def _outward(positions: np.ndarray, faces: np.ndarray) -> np.ndarray:
@@ -77,7 +65,7 @@ def tetrahedron() -> TriMesh:
 
 def cube(size=1.0) -> TriMesh:
     """Axis-aligned cube of edge length `size` centred at the origin: 8 vertices, 12 triangles."""
-    h = _positive(size, "size") / 2.0
+    h = positive(size, "size") / 2.0
     bits = np.arange(8)
     # vertex k has x, y, z = bits 0, 1, 2 of k (0 -> -h, 1 -> +h)
     positions = h * (2.0 * np.stack([bits & 1, (bits >> 1) & 1, (bits >> 2) & 1], axis=1) - 1.0)
@@ -92,13 +80,13 @@ def cube(size=1.0) -> TriMesh:
 
 def octahedron(radius=1.0) -> TriMesh:
     """Regular octahedron with its 6 vertices on the axes at distance `radius`."""
-    r = _positive(radius, "radius")
+    r = positive(radius, "radius")
     return _deltahedron(r * np.concatenate([np.eye(3), -np.eye(3)]))
 
 
 def icosahedron(radius=1.0) -> TriMesh:
     """Regular icosahedron: vertices (0, ±1, ±φ) and cyclic permutations, scaled to `radius`."""
-    r = _positive(radius, "radius")
+    r = positive(radius, "radius")
     phi = (1.0 + np.sqrt(5.0)) / 2.0
     s = np.array([(a, b) for a in (-1.0, 1.0) for b in (-phi, phi)])  # (±1, ±φ)
     zero = np.zeros((4, 1))
@@ -111,25 +99,14 @@ def icosahedron(radius=1.0) -> TriMesh:
 
 
 def _subdivide_to_sphere(positions: np.ndarray, faces: np.ndarray, radius: float):
-    """One 1->4 split: a vertex per unique edge (shared by its two faces), pushed to the sphere."""
-    v = len(positions)
-    e = np.stack([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]], axis=1)  # (F, 3, 2)
-    lo, hi = e.min(axis=2), e.max(axis=2)
-    # a sorted pair (lo, hi) as one integer key, so np.unique works on a 1-D array
-    keys, inverse = np.unique(lo * v + hi, return_inverse=True)
-    mid = positions[keys // v] + positions[keys % v]
+    """One 1->4 split (the subdivision core's, Loop 1987 topology): a vertex per unique edge,
+    shared by its two faces, at the edge's midpoint pushed out to the sphere."""
+    from .subdivision._topology import TriTopology
+
+    t = TriTopology.build(faces, len(positions), "icosphere")
+    mid = positions[t.edges[:, 0]] + positions[t.edges[:, 1]]
     mid *= radius / np.linalg.norm(mid, axis=1, keepdims=True)
-    m01, m12, m20 = (v + inverse.reshape(-1, 3)[:, k] for k in range(3))
-    a, b, c = faces.T
-    new_faces = np.concatenate(
-        [
-            np.stack([a, m01, m20], axis=1),
-            np.stack([b, m12, m01], axis=1),
-            np.stack([c, m20, m12], axis=1),
-            np.stack([m01, m12, m20], axis=1),
-        ]
-    )
-    return np.concatenate([positions, mid]), new_faces
+    return np.concatenate([positions, mid]), t.split_faces()
 
 
 def icosphere(level: int, radius=1.0) -> TriMesh:
@@ -137,8 +114,8 @@ def icosphere(level: int, radius=1.0) -> TriMesh:
 
     20·4^level triangles, 10·4^level + 2 vertices; level 6 gives 81920 triangles.
     """
-    level = _int_param(level, "level", 0, MAX_ICOSPHERE_LEVEL)
-    r = _positive(radius, "radius")
+    level = integer(level, "level", 0, MAX_ICOSPHERE_LEVEL)
+    r = positive(radius, "radius")
     base = icosahedron(r)
     positions, faces = base.positions, base.faces
     for _ in range(level):
@@ -151,17 +128,12 @@ def grid(nx=10, ny=10, size=2.0) -> TriMesh:
 
     (nx+1)(ny+1) vertices, row-major (vertex (i, j) at index j*(nx+1) + i); 2·nx·ny triangles.
     """
-    nx = _int_param(nx, "nx", 1, MAX_GRID_CELLS)
-    ny = _int_param(ny, "ny", 1, MAX_GRID_CELLS)
-    s = _positive(size, "size")
+    nx = integer(nx, "nx", 1, MAX_GRID_CELLS)
+    ny = integer(ny, "ny", 1, MAX_GRID_CELLS)
+    s = positive(size, "size")
     x, y = np.meshgrid(np.linspace(-s / 2, s / 2, nx + 1), np.linspace(-s / 2, s / 2, ny + 1))
     positions = np.stack([x.ravel(), y.ravel(), np.zeros(x.size)], axis=1)
-    i, j = np.meshgrid(np.arange(nx), np.arange(ny))
-    v00 = (j * (nx + 1) + i).ravel()
-    v10, v01 = v00 + 1, v00 + nx + 1
-    v11 = v01 + 1
-    faces = np.concatenate([np.stack([v00, v10, v11], 1), np.stack([v00, v11, v01], 1)])
-    return TriMesh(positions, faces)
+    return TriMesh(positions, grid_triangles(nx, ny, paired=False))
 
 
 def uv_sphere(latitudes: int, longitudes: int, radius=1.0) -> StripFanMesh:
@@ -173,9 +145,9 @@ def uv_sphere(latitudes: int, longitudes: int, radius=1.0) -> StripFanMesh:
     per band between circles i and i+1, one fan per pole; the seam is closed by
     wrapping j = N to j = 0 in the index buffers, so no vertex is duplicated.
     """
-    m = _int_param(latitudes, "latitudes", 1, MAX_UV_LATITUDES)
-    n = _int_param(longitudes, "longitudes", 3, MAX_UV_LONGITUDES)
-    r = _positive(radius, "radius")
+    m = integer(latitudes, "latitudes", 1, MAX_UV_LATITUDES)
+    n = integer(longitudes, "longitudes", 3, MAX_UV_LONGITUDES)
+    r = positive(radius, "radius")
 
     theta = np.arange(1, m + 1) * np.pi / (m + 1)
     phi = np.arange(n) * 2.0 * np.pi / n

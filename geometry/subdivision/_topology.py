@@ -1,6 +1,6 @@
 """Connectivity shared by the subdivision schemes, and its refinement without re-sorting.
 
-The first level needs one sort of the edge keys (halfedge.edge_table). After a split
+The first level needs one sort of the edge keys (connectivity.edge_table). After a split
 the children's edges are known by construction: parent edge e splits into edges
 2e and 2e+1, and each face adds its interior edges with ids after those, so every
 further level is pure index arithmetic (the same bookkeeping as OpenSubdiv's Vtr
@@ -11,22 +11,22 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
-from numbers import Integral
 
 import numpy as np
 
 from ..errors import GeometryError
-from ..halfedge import connected_components, edge_table
+from ..connectivity import EdgeTable, edge_table, group_corners, same_direction, tri_next
+from ..connectivity.halfedge import count_fans, fan_labels
 from ..mesh import TriMesh
-from ..polymesh import PolyMesh, as_polymesh, corner_prev
+from ..polymesh import PolyMesh, as_polymesh
+from ..validate import integer
+from ..connectivity import corner_prev
 
 MAX_LEVEL = 12
 
 
 def check_level(levels) -> int:
-    if isinstance(levels, bool) or not isinstance(levels, Integral) or not 0 <= levels <= MAX_LEVEL:
-        raise GeometryError(f"levels must be an integer in 0..{MAX_LEVEL}, got {levels!r}")
-    return int(levels)
+    return integer(levels, "levels", 0, MAX_LEVEL)
 
 
 def triangles_of(mesh, scheme: str) -> tuple[np.ndarray, np.ndarray]:
@@ -35,45 +35,40 @@ def triangles_of(mesh, scheme: str) -> tuple[np.ndarray, np.ndarray]:
         return mesh.positions, mesh.faces
     poly = as_polymesh(mesh)
     hint = (
-        "Triangulate it first (PolyMesh.to_trimesh() makes a fan per face) "
+        "Triangulate it first (PolyMesh.to_trimesh() ear-clips each polygon in its plane) "
         "or use Catmull-Clark, which takes any polygons"
     )
     return poly.positions, poly.regular_faces(3, f"{scheme} subdivision", hint)
 
 
-def non_manifold_error(scheme, edges, count, order, start, corner_face):
-    e = int(np.flatnonzero(count > 2)[0])
-    faces = corner_face[order[start[e] : start[e] + count[e]]].tolist()
-    a, b = edges[e].tolist()
+def non_manifold_error(scheme, table: EdgeTable, corner_face) -> GeometryError:
+    """The error naming the first edge with more than two faces, and its faces."""
+    e = int(np.flatnonzero(table.face_count > 2)[0])
+    faces = corner_face[table.corners_of(e)].tolist()
+    a, b = table.edges[e].tolist()
     return GeometryError(
         f"{scheme} subdivision needs every edge shared by at most two faces, but edge ({a}, {b}) "
-        f"is shared by {int(count[e])} faces {faces}; split the mesh there first"
+        f"is shared by {int(table.face_count[e])} faces {faces}; split the mesh there first"
     )
 
 
-def check_oriented(t: TriTopology, twin: np.ndarray, scheme: str) -> None:
+def check_oriented(t: TriTopology, scheme: str, table: EdgeTable | None = None) -> None:
     """Schemes that flip edges or walk around vertices need the two faces of an edge to run
     it in opposite directions."""
-    flat = t.faces.reshape(-1)
-    h = np.flatnonzero(twin >= 0)
-    bad = h[flat[h] == flat[twin[h]]]  # both sides start at the same end: same direction
+    bad = same_direction(table or t.table(), t.faces.reshape(-1))
     if bad.size:
-        a, b = t.edges[t.face_edges.reshape(-1)[bad[0]]].tolist()
+        a, b = t.edges[bad[0]].tolist()
         raise GeometryError(
             f"{scheme} subdivision needs consistently oriented faces, but the two faces at edge "
-            f"({a}, {b}) both run from {a} to {b} or both from {b} to {a}; flip one of them"
+            f"({a}, {b}) both run from {a} to {b} or both from {b} to {a}; flip one of them "
+            f"(the subdivision scene's `orient` does it for the whole mesh)"
         )
 
 
-def check_vertex_fans(t: TriTopology, twin: np.ndarray, scheme: str) -> None:
+def check_vertex_fans(t: TriTopology, scheme: str, table: EdgeTable | None = None) -> None:
     """Schemes that walk around a vertex need its faces to form one fan (a manifold vertex)."""
     flat = t.faces.reshape(-1)
-    n = len(flat)
-    h = np.arange(n, dtype=np.int64)
-    turn = twin[h - h % 3 + (h + 2) % 3]  # the next corner around the same vertex
-    ok = turn >= 0
-    _, label = connected_components(n, h[ok], turn[ok])
-    fans = np.bincount(np.unique(flat * n + label) // n, minlength=t.n_vertices)
+    fans = count_fans(flat, fan_labels(flat, tri_next(len(t.faces)), table or t.table()), t.n_vertices)
     bad = np.flatnonzero(fans > 1)
     if bad.size:
         v = int(bad[0])
@@ -120,11 +115,9 @@ class TriTopology:
     @classmethod
     def build(cls, faces: np.ndarray, n_vertices: int, scheme: str, creases=None) -> TriTopology:
         sizes = np.full(len(faces), 3, dtype=np.int64)
-        et = edge_table(faces.reshape(-1), sizes, n_vertices, _tri_next(len(faces)))
+        et = edge_table(faces.reshape(-1), sizes, n_vertices, tri_next(len(faces)))
         if (et.face_count > 2).any():
-            raise non_manifold_error(
-                scheme, et.edges, et.face_count, et.order, et.start, np.repeat(np.arange(len(faces)), 3)
-            )
+            raise non_manifold_error(scheme, et, np.repeat(np.arange(len(faces)), 3))
         sharp = crease_edges(et.edges, n_vertices, creases)
         return cls(faces, et.edges, et.corner_edge.reshape(-1, 3), et.face_count, n_vertices, sharp)
 
@@ -178,21 +171,19 @@ class TriTopology:
         sharp = np.concatenate([np.repeat(self.sharp, 2), np.zeros(3 * f, dtype=bool)])
         return TriTopology(faces, edges, new_fe.reshape(-1, 3), count, v + e, sharp)
 
-    def twins(self) -> np.ndarray:
+    def table(self) -> EdgeTable:
+        """The corners grouped by edge, from the face -> edge map known by construction (not kept:
+        the schemes' memory peak is set by what lives while positions are computed)."""
+        order, start = group_corners(self.face_edges.reshape(-1), self.edge_face_count)
+        return EdgeTable(self.edges, self.face_edges.reshape(-1), self.edge_face_count, order, start)
+
+    def twins(self, table: EdgeTable | None = None) -> np.ndarray:
         """(3F,) for half-edge 3f+k the half-edge on the other side of its edge, -1 on the boundary."""
-        he_edge = self.face_edges.reshape(-1)
-        order = np.argsort(he_edge, kind="stable")
-        start = np.cumsum(self.edge_face_count) - self.edge_face_count
-        twin = np.full(len(he_edge), -1, dtype=np.int64)
-        two = np.flatnonzero(self.edge_face_count == 2)
-        h1, h2 = order[start[two]], order[start[two] + 1]
-        twin[h1], twin[h2] = h2, h1
+        h1, h2 = (table or self.table()).first_two()
+        two = self.edge_face_count == 2
+        twin = np.full(3 * len(self.faces), -1, dtype=np.int64)
+        twin[h1[two]], twin[h2[two]] = h2[two], h1[two]
         return twin
-
-
-def _tri_next(n_faces: int) -> np.ndarray:
-    c = np.arange(3 * n_faces, dtype=np.int64)
-    return c - c % 3 + (c + 1) % 3
 
 
 @dataclass(eq=False)
@@ -212,7 +203,7 @@ class PolyTopology:
     def build(cls, poly: PolyMesh, scheme: str, creases=None) -> PolyTopology:
         et = edge_table(poly.face_indices, poly.face_sizes, poly.n_vertices, poly.corner_next)
         if (et.face_count > 2).any():
-            raise non_manifold_error(scheme, et.edges, et.face_count, et.order, et.start, poly.corner_face)
+            raise non_manifold_error(scheme, et, poly.corner_face)
         sharp = crease_edges(et.edges, poly.n_vertices, creases)
         return cls(poly.face_indices, poly.face_sizes, et.corner_edge, et.edges, et.face_count,
                    poly.n_vertices, sharp, bool(poly.n_faces) and poly.is_quads)

@@ -132,9 +132,11 @@ def butterfly_levels(mesh, tension: float = 1.0 / 16.0):
     """Yield modified-Butterfly level 1, 2, ... of a manifold, consistently oriented triangle mesh."""
     p, faces = triangles_of(mesh, NAME)
     t = TriTopology.build(faces, len(p), NAME)
-    twin = t.twins()
-    check_oriented(t, twin, NAME)
-    check_vertex_fans(t, twin, NAME)
+    table = t.table()
+    twin = t.twins(table)
+    check_oriented(t, NAME, table)
+    check_vertex_fans(t, NAME, table)
+    del table  # only the first level is checked: refinement keeps a mesh manifold and oriented
     while True:
         p = butterfly_positions(t, p, twin, tension)
         child = t.split_faces()

@@ -12,9 +12,12 @@ from numbers import Integral
 
 import numpy as np
 
+from ..connectivity import edge_table
 from ..errors import GeometryError
+from ..validate import integer
 from ..mesh import TriMesh
 from ..polymesh import as_polymesh
+from ._topology import MAX_LEVEL
 
 SCHEMES = ("midpoint", "loop", "butterfly", "sqrt3", "catmull-clark")
 _ALIASES = {"catmull_clark": "catmull-clark", "cc": "catmull-clark", "catmark": "catmull-clark",
@@ -42,9 +45,8 @@ def _counts(mesh_or_faces, scheme):
     tri = isinstance(mesh_or_faces, TriMesh) or (poly.n_faces > 0 and poly.is_triangles)
     boundary = 0
     if scheme == "sqrt3" and poly.n_faces:
-        a, b = poly.face_indices, poly.face_indices[poly.corner_next]
-        _, counts = np.unique(np.minimum(a, b) * max(poly.n_vertices, 1) + np.maximum(a, b), return_counts=True)
-        boundary = int(np.count_nonzero(counts == 1))
+        et = edge_table(poly.face_indices, poly.face_sizes, poly.n_vertices, poly.corner_next)
+        boundary = int(np.count_nonzero(et.face_count == 1))
     return poly.n_faces, poly.n_corners, tri, boundary
 
 
@@ -55,8 +57,7 @@ def predict_faces(scheme, mesh_or_faces, level: int) -> int:
     Catmull-Clark) and, for √3, the mesh closed.
     """
     scheme = scheme_name(scheme)
-    if isinstance(level, bool) or not isinstance(level, Integral) or level < 0:
-        raise GeometryError(f"level must be an integer >= 0, got {level!r}")
+    level = integer(level, "level", 0)
     f, corners, tri, boundary = _counts(mesh_or_faces, scheme)
     if level == 0:
         return f
@@ -72,7 +73,7 @@ def predict_faces(scheme, mesh_or_faces, level: int) -> int:
     return f * 4**level
 
 
-def max_level(scheme, mesh_or_faces, max_faces: int, limit: int = 12) -> int:
+def max_level(scheme, mesh_or_faces, max_faces: int, limit: int = MAX_LEVEL) -> int:
     """The highest level (up to `limit`) whose predicted face count is within `max_faces`."""
     level = 0
     while level < limit and predict_faces(scheme, mesh_or_faces, level + 1) <= max_faces:

@@ -23,7 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import GeometryError
-from ..halfedge import edge_table
+from ..connectivity import edge_table, tri_next
 from ..mesh import TriMesh
 from ._topology import check_level, non_manifold_error, triangles_of
 
@@ -41,16 +41,10 @@ def _sides(faces: np.ndarray, n_vertices: int):
     """Edges (E, 2) of a triangle list and, per edge, one side h (a -> b in triangle h // 3) and
     the other side g (-1 on the boundary), straight from the sort that finds the edges."""
     sizes = np.full(len(faces), 3, dtype=np.int64)
-    c = np.arange(3 * len(faces), dtype=np.int64)
-    et = edge_table(faces.reshape(-1), sizes, n_vertices, c - c % 3 + (c + 1) % 3)
-    del c
+    et = edge_table(faces.reshape(-1), sizes, n_vertices, tri_next(len(faces)))
     if (et.face_count > 2).any():
-        raise non_manifold_error(NAME, et.edges, et.face_count, et.order, et.start,
-                                 np.repeat(np.arange(len(faces)), 3))
-    h = et.order[et.start]
-    g = np.full(len(h), -1, dtype=np.int64)
-    two = et.face_count == 2
-    g[two] = et.order[et.start[two] + 1]
+        raise non_manifold_error(NAME, et, np.repeat(np.arange(len(faces)), 3))
+    h, g = et.first_two()
     return et.edges, h, g  # the rest of the table is not needed: let it go
 
 

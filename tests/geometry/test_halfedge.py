@@ -7,8 +7,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from geometry.halfedge import HalfEdgeMesh, connected_components, edge_table, mesh_stats
-from geometry.io_obj import read_obj
+from geometry.connectivity import connected_components, edge_table
+from geometry.connectivity.halfedge import HalfEdgeMesh
+from geometry.meshcheck import mesh_stats
+from geometry.obj import read_obj
 from geometry.mesh import TriMesh
 from geometry.polymesh import PolyMesh
 from geometry.primitives import cube, grid, icosahedron, icosphere, tetrahedron
@@ -112,6 +114,8 @@ def test_hand_made_non_manifold_edge_is_reported():
     s = mesh_stats(m)
     assert s.non_manifold_edges.tolist() == [[0, 1]]
     assert not s.is_manifold and s.genus is None
+    # the three pages form one fan at each end of the spine: only the edge's endpoints count
+    assert s.non_manifold_edge_vertices.tolist() == [0, 1] and len(s.multi_fan_vertices) == 0
     he = HalfEdgeMesh(m)
     assert he.edge_face_count[np.flatnonzero((he.edges == [0, 1]).all(1))[0]] == 3
 
@@ -119,7 +123,8 @@ def test_hand_made_non_manifold_edge_is_reported():
 def test_bowtie_vertex_is_non_manifold():
     p = np.array([(0, 0, 0), (1, 0, 0), (1, 1, 0), (-1, 0, 0), (-1, -1, 0)], dtype=float)
     s = mesh_stats(TriMesh(p, [(0, 1, 2), (0, 3, 4)]))
-    assert s.non_manifold_vertices.tolist() == [0] and len(s.non_manifold_edges) == 0
+    assert s.multi_fan_vertices.tolist() == [0] and len(s.non_manifold_edges) == 0
+    assert len(s.non_manifold_edge_vertices) == 0
     assert not s.is_manifold and s.genus is None and s.n_components == 1
 
 
@@ -128,7 +133,9 @@ def test_flipped_face_makes_inconsistent_edges():
     faces = c.faces.copy()
     faces[0] = faces[0, ::-1]
     s = mesh_stats(TriMesh(c.positions, faces))
-    assert len(s.inconsistent_edges) == 3 and not s.is_consistently_oriented and s.genus is None
+    assert len(s.inconsistent_edges) == 3 and not s.is_consistently_oriented
+    # the surface is still an orientable sphere: only the file disagrees with itself
+    assert s.is_orientable and s.is_manifold and s.genus == 0
     assert s.is_closed  # every edge still has two faces
 
 
@@ -239,9 +246,35 @@ def test_connected_components_match_scipy():
         assert len(pairs) == ref_n
 
 
-def test_vertex_fans_agree_with_union_find_on_glued_meshes():
-    # pointer doubling (vertex_fans) against the plain union-find of corners, on meshes with
-    # holes and with vertices glued together into bowties
+def _fans_by_search(faces, n_vertices):
+    """Fans per vertex by a plain graph search: faces around v are neighbours when they share
+    another vertex besides v (an edge at v), whatever their orientation."""
+    around = [[] for _ in range(n_vertices)]
+    for f, tri in enumerate(faces.tolist()):
+        for v in tri:
+            around[v].append(f)
+    out = []
+    for v, fs in enumerate(around):
+        rest = {f: set(faces[f].tolist()) - {v} for f in fs}
+        seen, fans = set(), 0
+        for f in fs:
+            if f in seen:
+                continue
+            fans += 1
+            stack = [f]
+            while stack:
+                g = stack.pop()
+                if g in seen:
+                    continue
+                seen.add(g)
+                stack += [h for h in fs if h not in seen and rest[h] & rest[g]]
+        out.append(fans)
+    return np.array(out)
+
+
+def test_vertex_fans_agree_with_a_graph_search_on_glued_and_flipped_meshes():
+    # union-find over corner links (vertex_fans) against a plain search, on meshes with holes,
+    # vertices glued into bowties and edges of three or more faces, and randomly flipped faces
     rng = np.random.default_rng(0)
     for _ in range(25):
         ico = icosphere(2)
@@ -251,11 +284,7 @@ def test_vertex_fans_agree_with_union_find_on_glued_meshes():
             remap[remap == b] = a
         faces = remap[faces]
         faces = faces[(faces[:, 0] != faces[:, 1]) & (faces[:, 1] != faces[:, 2]) & (faces[:, 0] != faces[:, 2])]
+        flip = rng.random(len(faces)) < 0.3
+        faces[flip] = faces[flip][:, ::-1]
         he = HalfEdgeMesh(TriMesh(ico.positions, faces))
-        c = he.n_inner
-        h = np.arange(c)
-        turn = he.twin[he.prev[h]]
-        ok = (turn >= 0) & (turn < c)
-        _, label = connected_components(c, h[ok], turn[ok])
-        expected = np.bincount(np.unique(he.origin[:c] * c + label) // c, minlength=he.n_vertices)
-        assert np.array_equal(he.vertex_fans(), expected)
+        assert np.array_equal(he.vertex_fans(), _fans_by_search(faces, ico.n_vertices))

@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 
 from geometry.errors import GeometryError
-from geometry.halfedge import HalfEdgeMesh, mesh_stats
-from geometry.io_obj import read_obj
+from geometry.connectivity.halfedge import HalfEdgeMesh
+from geometry.meshcheck import mesh_stats
+from geometry.obj import read_obj
 from geometry.mesh import TriMesh
 from geometry.polymesh import PolyMesh
 from geometry.primitives import cube, grid, icosahedron, icosphere, octahedron, tetrahedron

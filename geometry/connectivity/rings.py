@@ -1,0 +1,53 @@
+"""Vertex neighbourhoods as CSR arrays: one-rings (neighbouring vertices) and incident faces.
+
+CSR (compressed sparse row): the entries of vertex v are indices[offsets[v]:offsets[v+1]], so
+a whole mesh's neighbourhoods are two flat arrays, the layout smoothing operators, curvature
+and simplification read, and the one scipy.sparse.csr_matrix takes as it is.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+
+class CSR(NamedTuple):
+    """Rows of variable length: row v is indices[offsets[v]:offsets[v+1]]; unpacks as a pair."""
+
+    offsets: np.ndarray  # (V + 1,)
+    indices: np.ndarray  # (offsets[-1],)
+
+    @property
+    def n_rows(self) -> int:
+        return len(self.offsets) - 1
+
+    def row(self, v: int) -> np.ndarray:
+        return self.indices[self.offsets[v] : self.offsets[v + 1]]
+
+    def counts(self) -> np.ndarray:
+        return np.diff(self.offsets)
+
+    def rows(self) -> np.ndarray:
+        """(nnz,) the row of each entry (the CSR expanded to COO)."""
+        return np.repeat(np.arange(self.n_rows, dtype=np.int64), self.counts())
+
+
+def group_by(rows: np.ndarray, values: np.ndarray, n_rows: int) -> CSR:
+    """The CSR of `values` grouped by `rows` (each row's values ascending)."""
+    order = np.lexsort((values, rows))
+    offsets = np.zeros(n_rows + 1, dtype=np.int64)
+    np.cumsum(np.bincount(rows, minlength=n_rows), out=offsets[1:])
+    return CSR(offsets, np.asarray(values, dtype=np.int64)[order])
+
+
+def one_rings(edges: np.ndarray, n_vertices: int) -> CSR:
+    """The neighbours of every vertex (ascending) from unique (E, 2) edges."""
+    src = np.concatenate([edges[:, 0], edges[:, 1]])
+    dst = np.concatenate([edges[:, 1], edges[:, 0]])
+    return group_by(src, dst, n_vertices)
+
+
+def vertex_faces(face_indices: np.ndarray, face_of_corner: np.ndarray, n_vertices: int) -> CSR:
+    """The faces around every vertex (ascending; a face listed once per corner it has there)."""
+    return group_by(np.asarray(face_indices, dtype=np.int64), face_of_corner, n_vertices)
