@@ -1,16 +1,18 @@
 """OBJ reading speed against peers, on files generated here (nothing is downloaded):
 
-  tessera      geometry.io_obj.read_obj: full syntax (v/vt/vn, polygons, groups, errors)
+  tessera      geometry.obj.parse_obj: full syntax (v/vt/vn, polygons, groups, errors)
   bare numpy   the floor: a reader that only knows this file's exact `v` and `f` lines
   trimesh      trimesh.load(..., file_type="obj", process=False, force="mesh"), if installed
 
 Files: a Loop-subdivided icosphere (10,242 vertices, 20,480 triangles) with per-vertex
 `vt` and `vn`, `f v/vt/vn` corners, a header, `o`, `usemtl` and `s` lines, written
 (a) at full precision (shortest round-trip floats, tessera's writer) and (b) Blender-style
-with 6 decimals; and (c) a quad-dominant polygon file (Catmull-Clark of Spot's cage).
+with 6 decimals, and (c) 3ds Max-style (`v  x y z`, a blank ending each line), which the
+fastest tier declines; and (d) a quad-dominant polygon file (Catmull-Clark of Spot's cage).
 Prints MB/s (median of --repeat runs) and tessera's ratio to each peer; target >= 100 MB/s.
+A second table times each reader tier alone (see geometry/obj/reader.py).
 
-    /tmp/v/bin/python benchmarks/obj.py [--repeat 15]
+    python benchmarks/obj.py [--repeat 15]
 """
 
 from __future__ import annotations
@@ -18,7 +20,6 @@ from __future__ import annotations
 import argparse
 import io
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -28,7 +29,11 @@ sys.path.insert(0, str(REPO))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from timing import median_ms  # noqa: E402
 
-from geometry.io_obj import ObjMesh, format_obj, parse_obj, read_obj  # noqa: E402
+from geometry.obj import ObjMesh, format_obj, parse_obj, read_obj  # noqa: E402
+from geometry.obj.blocks import parse_blocks  # noqa: E402
+from geometry.obj.fast import NotHandled  # noqa: E402
+from geometry.obj.reference import parse_reference  # noqa: E402
+from geometry.obj.vectorized import parse_vectorized  # noqa: E402
 from geometry.primitives import icosphere  # noqa: E402
 from geometry.subdivision import catmull_clark_subdivide, loop_subdivide  # noqa: E402
 
@@ -64,6 +69,11 @@ def sphere_obj(precision: int | None) -> bytes:
     return (text + "usemtl default\ns 1\n" + faces).encode()
 
 
+def max_style(data: bytes) -> bytes:
+    """The same file laid out as 3ds Max writes it: two blanks after `v`, one ending each line."""
+    return data.replace(b"\nv ", b"\nv  ").replace(b"\n", b" \n")
+
+
 def polygon_obj() -> bytes:
     cage = read_obj(REPO / "assets" / "spot" / "spot_control_mesh.obj").to_polymesh()
     return format_obj(catmull_clark_subdivide(cage, 3), precision=7)  # 11,712 quads
@@ -96,6 +106,7 @@ def main():
     files = {
         "sphere v/vt/vn, full precision": sphere_obj(None),
         "sphere v/vt/vn, 6 decimals": sphere_obj(6),
+        "sphere v/vt/vn, 3ds Max-style": max_style(sphere_obj(6)),
         "Spot CC-3 quads, 7 digits": polygon_obj(),
     }
     print(f"{'file':34s} {'MB':>5s} {'tessera':>9s} {'bare numpy':>11s} {'trimesh':>9s}   tessera / bare, / trimesh")
@@ -117,6 +128,20 @@ def main():
         ratios = f"{rates[0] / rates[1]:.2f}x" + (f", {rates[0] / rates[2]:.2f}x" if trimesh is not None else ", n/a")
         print(f"{name:34s} {mb:5.2f} {cells[0]:>9s} {cells[1]:>11s} {cells[2]:>9s}   {ratios}")
     print("target: tessera >= 100 MB/s on the full syntax")
+    print()
+    tiers = {"1 blocks": parse_blocks, "2 vectorized": parse_vectorized, "reference": parse_reference}
+    print(f"{'file':34s} " + " ".join(f"{t:>13s}" for t in tiers) + "   (each tier alone; - = declines)")
+    for name, data in files.items():
+        cells = []
+        for fn in tiers.values():
+            try:
+                fn(data)
+            except NotHandled:
+                cells.append(f"{'-':>13s}")
+                continue
+            cells.append(f"{len(data) / 1e6 / median_s(lambda d=data, f=fn: f(d), max(3, args.repeat // 3)):8.0f} MB/s")
+        print(f"{name:34s} " + " ".join(cells))
+    print(f"python {sys.executable}, numpy {np.__version__}")
 
 
 if __name__ == "__main__":

@@ -1,5 +1,6 @@
 """OBJ reader/writer: shipped assets against PROVENANCE, every syntax form, errors, round trips,
-agreement of the fast tiers with the line-by-line reference, and fuzzing."""
+agreement of the fast tiers with the line-by-line reference, fuzzing, and the hand-over between
+tiers (NotHandled only; a bug in a fast tier surfaces)."""
 
 import re
 import time
@@ -8,9 +9,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from geometry import io_obj
+from geometry.obj import blocks, reference, vectorized
 from geometry.errors import GeometryError, TesseraError
-from geometry.io_obj import ObjError, ObjMesh, format_obj, parse_obj, read_obj, write_obj
+from geometry.obj import ObjError, ObjMesh, format_obj, parse_obj, read_obj, write_obj
+from geometry.obj.fast import NotHandled
 from geometry.mesh import TriMesh
 from geometry.polymesh import PolyMesh
 from geometry.primitives import icosphere
@@ -75,9 +77,9 @@ def test_asset_statements_are_recorded():
 @pytest.mark.parametrize("name", [r.values[0] for r in ROWS])
 def test_every_reader_tier_agrees_on_assets(name):
     data = (ASSETS / name).read_bytes()
-    ref = io_obj._parse_reference(data)
-    assert_same(io_obj._parse_vectorized(data), ref)
-    assert_same(io_obj._parse_blocks(data), ref)  # the shipped files all take the fastest tier
+    ref = reference.parse_reference(data)
+    assert_same(vectorized.parse_vectorized(data), ref)
+    assert_same(blocks.parse_blocks(data), ref)  # the shipped files all take the fastest tier
 
 
 def assert_same(a: ObjMesh, b: ObjMesh, skip=()):
@@ -142,14 +144,14 @@ def test_fixture_with_every_syntax_form():
     assert m.line_sizes.tolist() == [3, 2] and m.line_vertices.tolist() == [0, 1, 2, 3, 4]
     poly = m.to_polymesh()
     assert isinstance(poly, PolyMesh) and poly.face(3).tolist() == [0, 1, 2, 3, 4]
-    assert m.to_trimesh().n_faces == 1 + 2 + 1 + 3  # fan triangulation
+    assert m.to_trimesh().n_faces == 1 + 2 + 1 + 3  # n - 2 triangles per polygon
     # per-corner file data follows the triangles through the corner indices
     corners = poly.triangulate_corners()
     assert np.array_equal(m.face_vertices[corners], m.to_trimesh().faces)
     assert m.face_normals[corners][-3:].tolist() == [[0, 0, 1], [0, 1, 1], [0, 1, 1]]
     # the same file with plain LF line ends reads the same
     assert_same(parse_obj(FIXTURE.replace(b"\r\n", b"\n"), "fixture.obj"), m)
-    assert_same(io_obj._parse_reference(FIXTURE, "fixture.obj"), m)
+    assert_same(reference.parse_reference(FIXTURE, "fixture.obj"), m)
 
 
 def test_vertex_colors_and_a_file_without_final_newline():
@@ -194,6 +196,10 @@ TRI = b"v 0 0 0\nv 1 0 0\nv 0 1 0\n"
         (TRI + b"s maybe\n", 4, r"bad smoothing group 'maybe'"),
         (TRI + b"l 1\n", 4, r"an 'l' needs at least 2"),
         (b"v 1 2 \\\n3 4 5\n", 1, r"got 5 numbers"),  # a continued line is reported at its first line
+        (b"v 0 0 0\nv 1 2 \\\n3\nv 1 \\\n 2\n", 4, r"got 2 numbers"),  # lines after one count on
+        (b"vt \n", 1, r"'vt' needs u, u v or u v w; got 0 numbers"),  # tier 1 once read this as u = -1
+        (TRI + b"l 0 1\n", 4, r"vertex index 0 in 'l'"),  # tier 1 once read this as vertex -1
+        (TRI + b"l 1/1 2\n", 4, r"texture coordinate index 1 in 'l' .*none is defined"),
     ],
 )
 def test_errors_name_file_line_and_what_is_valid(data, line, pattern):
@@ -282,14 +288,14 @@ def test_fast_tier_on_a_generated_file_matches_reference():
     f = tri.faces + 1
     lines += ["f %d/%d/%d %d/%d/%d %d/%d/%d" % (a, a, a, b, b, b, c, c, c) for a, b, c in f]
     data = ("\n".join(lines) + "\n").encode()
-    fast = io_obj._parse_blocks(data)
-    assert_same(fast, io_obj._parse_reference(data))
+    fast = blocks.parse_blocks(data)
+    assert_same(fast, reference.parse_reference(data))
     assert fast.face_vertices.reshape(-1, 3).tolist() == tri.faces.tolist()
     # a quad among the triangles, negative indices and v//vn still take the fast tier
     data2 = data + b"f -1//1 -2//2 -3//3 -4//4\n"
-    with pytest.raises(io_obj._Fallback):
-        io_obj._parse_blocks(data2)  # mixed corner forms within one run: tier 2 takes it
-    assert_same(io_obj._parse_vectorized(data2), io_obj._parse_reference(data2))
+    with pytest.raises(NotHandled):
+        blocks.parse_blocks(data2)  # mixed corner forms within one run: tier 2 takes it
+    assert_same(vectorized.parse_vectorized(data2), reference.parse_reference(data2))
 
 
 # ---------------------------------------------------------------------------------------------
@@ -350,16 +356,16 @@ def check_mutated(data: bytes):
     t = time.perf_counter()
     result = _outcome(parse_obj, data)
     assert time.perf_counter() - t < 2.0
-    ref = _outcome(io_obj._parse_reference, data)
+    ref = _outcome(reference.parse_reference, data)
     if isinstance(ref, tuple):
         assert result == ref
         assert isinstance(ref[1], int) and ref[1] >= 1
         return
     assert_same(result, ref)
-    for tier in (io_obj._parse_blocks, io_obj._parse_vectorized):
+    for tier in (blocks.parse_blocks, vectorized.parse_vectorized):
         try:
             got = tier(data, "fuzz.obj")
-        except io_obj._Fallback:
+        except NotHandled:
             continue
         assert_same(got, ref)
 
@@ -421,3 +427,64 @@ def test_pathological_inputs_finish_quickly(data):
     except ObjError:
         pass
     assert time.perf_counter() - t < 5.0
+
+
+# ---------------------------------------------------------------------------------------------
+# the hand-over between tiers: NotHandled, and nothing else, sends a file on to the next tier
+
+TABBED = b"v\t0 0 0\nv\t1 0 0\nv\t0 1 0\nf\t1 2 3\n"  # tier 1 declines tabs, tier 2 takes them
+
+
+def test_tier_one_declines_what_tier_two_reads():
+    with pytest.raises(NotHandled):
+        blocks.parse_blocks(TABBED)
+    assert_same(parse_obj(TABBED), reference.parse_reference(TABBED))
+    assert_same(vectorized.parse_vectorized(TABBED), reference.parse_reference(TABBED))
+
+
+def test_not_handled_hands_over_to_the_reference_reader(monkeypatch):
+    data = (ASSETS / "spot" / "spot_control_mesh.obj").read_bytes()
+
+    def decline(data, path=None):
+        raise NotHandled
+
+    calls = []
+    real = reference.parse_reference
+
+    def spy(data, path=None):
+        calls.append(path)
+        return real(data, path)
+
+    monkeypatch.setattr(blocks, "parse_blocks", decline)
+    monkeypatch.setattr(vectorized, "parse_vectorized", decline)
+    monkeypatch.setattr(reference, "parse_reference", spy)
+    got = parse_obj(data, "spot.obj")
+    assert calls == ["spot.obj"]
+    assert_same(got, real(data, "spot.obj"))
+
+
+@pytest.mark.parametrize("error", [IndexError, ValueError, TypeError, OverflowError, RuntimeError])
+def test_a_bug_in_a_fast_tier_is_not_swallowed(monkeypatch, error):
+    def broken(*args, **kwargs):
+        raise error("a bug in the fast tier")
+
+    data = (ASSETS / "spot" / "spot_control_mesh.obj").read_bytes()
+    parse_obj(data)  # takes tier 1
+    monkeypatch.setattr(blocks, "_face_block", broken)
+    with pytest.raises(error, match="a bug in the fast tier"):
+        parse_obj(data)
+    parse_obj(TABBED)  # takes tier 2
+    monkeypatch.setattr(vectorized, "_index_lines", broken)
+    with pytest.raises(error, match="a bug in the fast tier"):
+        parse_obj(TABBED)
+
+
+def test_errors_pass_through_the_fast_tiers_to_the_reference_reader():
+    # each fast tier declines a broken file; only the reference reader names the line
+    for data in (TRI + b"f 1 2 4\n", TABBED + b"f\t1 2 9\n", TRI + b"s maybe\n"):
+        for tier in (blocks.parse_blocks, vectorized.parse_vectorized):
+            with pytest.raises(NotHandled):
+                tier(data)
+        with pytest.raises(ObjError) as info:
+            parse_obj(data, "bad.obj")
+        assert info.value.line == data.count(b"\n")

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from geometry.io_obj import read_obj
+from geometry.obj import read_obj
 from geometry.mesh import TriMesh
 from geometry.primitives import grid, icosphere
 from geometry.subdivision import catmull_clark_subdivide, loop_subdivide, midpoint_subdivide
