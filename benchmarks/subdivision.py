@@ -10,7 +10,7 @@ Times are medians of --repeat runs. Memory: tracemalloc's peak while one call ru
 over the size of the mesh it returns. Targets: Loop >= 3x faster than trimesh at the
 same output; Catmull-Clark level 4 of the torus <= 0.3 s; peak <= 3x the output.
 
-    /tmp/v/bin/python benchmarks/subdivision.py [--repeat 5] [--peer-python /path/to/python]
+    .venv/bin/python benchmarks/subdivision.py [--repeat 5] [--peer-python /path/to/python]
 """
 
 from __future__ import annotations

@@ -16,7 +16,7 @@ Part 2, fBm of 6 octaves of 2-D gradient noise (lacunarity 2, gain 0.5) on a 513
 Peers run in a child process of --peer-python (default: this python); n/a where not installed.
 Target: tessera faster than the fastest peer.
 
-    python benchmarks/terrain.py [--repeat 7] [--peer-python /tmp/venv-terrain/bin/python]
+    .venv/bin/python benchmarks/terrain.py [--repeat 7] [--peer-python /path/to/python]
 """
 
 from __future__ import annotations

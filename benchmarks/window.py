@@ -20,6 +20,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -40,7 +41,7 @@ def measure(app, frames: int, moving: bool) -> float:
     for _ in range(frames):
         t = time.perf_counter()
         if moving:
-            app._set_camera(orbit.orbit(app.settings.camera, 2.0, 0.0))
+            app.session.set_camera(orbit.orbit(app.session.settings.camera, 2.0, 0.0))
         app.frame()
         app.window.swap_buffers()
         times.append(time.perf_counter() - t)
@@ -57,7 +58,7 @@ def panel_ms(app, frames: int) -> float:
         app.ctx.finish()
         t = time.perf_counter()
         imgui.new_frame()
-        app.panel.draw(app.settings, app.status, float(h))
+        app.panel.draw(app.session.settings, app.session.status, float(h))
         imgui.render()
         app.ctx.screen.use()
         app.panel.clear_background(app.gui, fb, fb[0] / max(w, 1))
@@ -106,22 +107,23 @@ def run(frames: int, rounds: int) -> None:
     from viewer.settings import Settings
 
     window = open_window(SIZE, vsync=False)
-    app = App(window, Settings.default(next(iter(SCENES))), Path("/tmp"))
-    print(f"window {SIZE[0]}x{SIZE[1]}, {window.ctx.info['GL_RENDERER']}, MSAA {app.settings.render.samples} when still, "
+    app = App(window, Settings.default(next(iter(SCENES))), Path(tempfile.gettempdir()))
+    session = app.session
+    print(f"window {SIZE[0]}x{SIZE[1]}, {window.ctx.info['GL_RENDERER']}, MSAA {session.samples} when still, "
           f"median of {frames} frames (ms)")
     print(f"{'scene':<10} {'orbit':>8} {'fps':>6} {'hidden':>8} {'panel':>8} {'still':>8} {'refine':>8}")
     worst, worst_panel = 0.0, 0.0
     for name in SCENES:
-        app.select_scene(name)
+        session.select_scene(name)
         best: dict[str, float] = {}
         for _ in range(rounds):
-            app.panel_visible = True
+            session.panel_visible = True
             row = {"moving": measure(app, frames, moving=True), "still": measure(app, frames, moving=False)}
-            app.settings = app.settings.with_values("camera", azimuth=app.settings.camera.azimuth + 1)
+            session.set_value("camera", "azimuth", session.settings.camera.azimuth + 1)
             row["refine"] = refine_ms(app)
-            app.panel_visible = False
+            session.panel_visible = False
             row["hidden"] = measure(app, frames, moving=True)
-            app.panel_visible = True
+            session.panel_visible = True
             row["panel"] = panel_ms(app, frames)
             best = {k: min(v, best.get(k, v)) for k, v in row.items()}
         moving, still, refine, hidden, panel = (best[k] for k in ("moving", "still", "refine", "hidden", "panel"))

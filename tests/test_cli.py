@@ -14,6 +14,7 @@ from PIL import Image
 
 from imagecompare import compare, load
 from viewer.cli import main
+from viewer.settings import Settings
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -124,3 +125,41 @@ def test_main_job_without_a_usable_display_renders_the_gallery(tmp_path, display
     assert ("no display" in first) if display is None else ("cannot open a window" in first)
     assert (tmp_path / "out" / "gallery.png").exists()
     assert "Traceback" not in proc.stderr
+
+
+def test_a_scene_that_disagrees_with_the_settings_file_is_an_error_for_render_and_the_window(
+        capsys, tmp_path, monkeypatch):
+    """The same input, the same answer: exit 2 with one line, before any window or image."""
+    settings = tmp_path / "s.json"
+    Settings.default("sphere").save(settings)
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.delenv("DISPLAY", raising=False)  # the window path would render the gallery instead
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    for argv in (["render", "curve", "--settings", str(settings), "--out", str(tmp_path / "x.png")],
+                 ["--scene", "curve", "--settings", str(settings)]):
+        code, out, err = run(capsys, *argv)
+        lines = err.strip().splitlines()
+        assert code == 2 and len(lines) == 1 and lines[0].startswith("tessera: error:"), (argv, err)
+        assert "'curve' conflicts with" in lines[0] and "scene 'sphere'" in lines[0]
+    assert not (tmp_path / "x.png").exists() and not (tmp_path / "out").exists()
+    # the file's own scene beside it is fine
+    code, _, _ = run(capsys, "render", "sphere", "--settings", str(settings), "--size", "32x32",
+                     "--out", str(tmp_path / "ok.png"))
+    assert code == 0
+
+
+def test_samples_above_the_context_are_clamped_with_one_note_and_recorded(capsys, tmp_path, offscreen):
+    top = offscreen.ctx.max_samples
+    if top >= 16:
+        pytest.skip("this context has 16 samples")
+    out_png = tmp_path / "s.png"
+    code, _, err = run(capsys, "render", "sphere", "--samples", "16", "--size", "64x64", "--out", str(out_png))
+    assert code == 0
+    used = max(n for n in (0, 1, 2, 4, 8, 16) if n <= top)
+    assert err.strip().splitlines() == [
+        f"tessera: note: render.samples=16 is more than this GL context allows ({top}); drawing with {used}"]
+    assert json.loads(out_png.with_suffix(".json").read_text())["render"]["samples"] == used
+    again = tmp_path / "again.png"  # the written settings reproduce the image, without a note
+    code, _, err = run(capsys, "render", "--settings", str(out_png.with_suffix(".json")), "--out", str(again))
+    assert code == 0 and err == ""
+    assert np.array_equal(load(out_png), load(again))

@@ -9,11 +9,13 @@ from imgui_bundle import imgui
 from imagecompare import GOLDEN, UI_MAX_DIFF_FRACTION, check_golden, compare, load
 from viewer.imgui_renderer import ImguiRenderer
 from viewer.offscreen import RenderTarget
-from viewer.panel import PANEL_WIDTH, Panel, PanelStatus
+from viewer.actions import ActionKind
+from viewer.panel import PANEL_WIDTH, Panel
+from viewer.session import Status
 from viewer.settings import Settings
 
 SIZE = (int(PANEL_WIDTH) + 10, 640)
-STATUS = PanelStatus(stats={"vertices": 290, "triangles": 576}, frame_ms=16.0, renderer="test renderer")
+STATUS = Status(stats={"vertices": 290, "triangles": 576}, frame_ms=16.0, renderer="test renderer")
 
 
 @pytest.fixture
@@ -30,7 +32,7 @@ def gui(offscreen):
     imgui.destroy_context()
 
 
-def draw_panel(gui, settings: Settings, status: PanelStatus = STATUS, frames: int = 3, ui_scale: float = 1.0):
+def draw_panel(gui, settings: Settings, status: Status = STATUS, frames: int = 3, ui_scale: float = 1.0):
     """A few frames, as imgui sizes windows from the previous frame; returns image and actions."""
     ctx, renderer, target = gui
     panel = Panel(ui_scale)
@@ -70,7 +72,7 @@ def test_panel_shows_widget_values(gui, section, key, value):
 
 
 def test_panel_shows_errors_in_red(gui):
-    image, _, _ = draw_panel(gui, SPHERE, PanelStatus(error="sphere.latitudes: 999 is not valid; expected an integer in [1, 256]"))
+    image, _, _ = draw_panel(gui, SPHERE, Status(error="sphere.latitudes: 999 is not valid; expected an integer in [1, 256]"))
     r, g, b = (image[..., i].astype(int) for i in range(3))
     assert ((r > 200) & (g < 100) & (b < 100)).sum() > 100
 
@@ -100,7 +102,7 @@ def test_clicking_a_checkbox_returns_an_action(gui):
         imgui.new_frame()
         got += panel.draw(SPHERE, STATUS, float(SIZE[1]))
         imgui.render()
-    assert [(a.kind, a.section, a.key, a.value) for a in got] == [("set", "display", "wireframe", True)]
+    assert [(a.kind, a.section, a.key, a.value) for a in got] == [(ActionKind.SET, "display", "wireframe", True)]
 
 
 def test_high_dpi_scale_doubles_panel_and_text(offscreen):

@@ -52,12 +52,22 @@ def test_msaa_smooths_edges(offscreen):
     assert 0.002 < changed < 0.2
 
 
-def test_samples_beyond_the_context_are_a_clear_error(offscreen):
-    too_many = next(n for n in (2, 4, 8, 16) if n > offscreen.ctx.max_samples) if offscreen.ctx.max_samples < 16 else None
+def test_samples_beyond_the_context_are_clamped_with_a_note(offscreen):
+    """fit() clamps to the context's maximum and says so; drawing unfitted settings stays an error."""
+    top = offscreen.ctx.max_samples
+    too_many = next((n for n in (2, 4, 8, 16) if n > top), None)
     if too_many is None:
         pytest.skip("this context supports 16 samples")
+    asked = sphere().with_values("render", width=64, height=64, samples=too_many)
+    fitted, note = offscreen.fit(asked)
+    assert fitted.render.samples == max(n for n in (0, 1, 2, 4, 8, 16) if n <= top)
+    assert f"render.samples={too_many}" in note and f"({top})" in note
+    image, _ = offscreen.render(fitted)
+    same, _ = offscreen.render(asked.with_values("render", samples=fitted.render.samples))
+    assert np.array_equal(image, same)
     with pytest.raises(SettingsError, match=f"render.samples={too_many}"):
-        offscreen.render(sphere().with_values("render", samples=too_many))
+        offscreen.render(asked)
+    assert offscreen.fit(fitted) == (fitted, None)
 
 
 def test_background_and_color_settings_reach_the_pixels(offscreen):

@@ -9,7 +9,7 @@ import pytest
 from viewer.errors import SettingsError
 from viewer.params import specs
 from viewer.scenes import SCENES
-from viewer.settings import SHARED, Settings
+from viewer.settings import SHARED, Settings, fit_samples
 
 
 def test_every_param_has_help_and_a_valid_default():
@@ -83,3 +83,26 @@ def test_bad_json_names_file_key_and_valid_values(tmp_path, text, words):
     assert str(path) in str(err.value)
     for w in words:
         assert w in str(err.value)
+
+
+def test_presets_are_settings_by_name():
+    s = Settings.preset("sphere", "list")
+    assert s.params.layout == "list" and s.params.latitudes == 8 and s.display.strip_colors
+    with pytest.raises(SettingsError, match="no preset 'nope'; valid presets: strips, list"):
+        Settings.preset("sphere", "nope")
+
+
+@pytest.mark.parametrize("asked, top, used", [(16, 4, 4), (8, 6, 4), (4, 4, 4), (2, 1, 1), (16, 32, 16), (0, 1, 0)])
+def test_samples_are_fitted_to_the_context(asked, top, used):
+    s = Settings.default("sphere").with_values("render", samples=asked)
+    fitted, note = fit_samples(s, top)
+    assert fitted.render.samples == used
+    assert (note is None) == (asked == used)
+    if note:
+        assert note == f"render.samples={asked} is more than this GL context allows ({top}); drawing with {used}"
+    assert fit_samples(s, None) == (s, None)
+
+
+def test_an_unwritable_settings_file_is_a_settings_error(tmp_path):
+    with pytest.raises(SettingsError, match="cannot write"):
+        Settings.default("sphere").save(tmp_path / "missing" / "s.json")

@@ -81,3 +81,66 @@ def test_file_normals_are_the_obj_vn_per_corner(offscreen):
     b, _ = offscreen.render(s.with_values("subdivision", mesh="suzanne", level=0, normals="facet", cage=False))
     assert not compare(a, b).matches
     assert smooth.n_triangles == g.n_triangles
+
+
+def test_the_level_slider_predicts_once_per_mesh_and_scheme(monkeypatch):
+    """The panel asks for the slider every frame; the face predictions run once per mesh and scheme."""
+    from viewer.scenes import subdivision
+
+    calls = []
+    for name in ("predict_faces", "max_level"):
+        real = getattr(subdivision, name)
+        monkeypatch.setattr(subdivision, name, lambda *a, _real=real, _name=name, **k: calls.append(_name) or _real(*a, **k))
+    subdivision.level_range.cache_clear()
+    p = dataclasses.replace(BASE, mesh="bunny", scheme="loop")
+    hints = [SubdivisionScene.slider(dataclasses.replace(p, level=k % 4), "level") for k in range(60)]  # 60 frames
+    first = len(calls)
+    assert calls.count("max_level") == 1 and first <= 12
+    assert hints[1] == (hints[0][0], f"({5002 * 4:,} faces)")
+    SubdivisionScene.slider(dataclasses.replace(p, scheme="sqrt3"), "level")  # another scheme: predicted once more
+    SubdivisionScene.slider(dataclasses.replace(p, scheme="sqrt3", level=3), "level")
+    assert calls.count("max_level") == 2 and len(calls) <= 2 * first
+    assert SubdivisionScene.slider(p, "scheme") is None
+    assert SubdivisionScene.slider(dataclasses.replace(p, mesh="/nonexistent.obj"), "level") is None
+
+
+def _octahedron_obj(tmp_path, flipped=(), extra_vertices=0):
+    from geometry.primitives import octahedron
+
+    o = octahedron()
+    faces = o.faces.copy()
+    faces[list(flipped)] = faces[list(flipped)][:, ::-1]
+    text = "".join(f"v {x} {y} {z}\n" for x, y, z in o.positions.tolist())
+    text += "v 5 5 5\n" * extra_vertices
+    text += "".join(f"f {a + 1} {b + 1} {c + 1}\n" for a, b, c in faces.tolist())
+    path = tmp_path / "octa.obj"
+    path.write_text(text)
+    return str(path)
+
+
+def test_stats_show_orientation_unused_vertices_and_both_non_manifold_counts(tmp_path):
+    path = _octahedron_obj(tmp_path, flipped=(0, 5), extra_vertices=3)
+    g = build(mesh=path, scheme="loop", level=0)
+    assert g.info["inconsistently oriented edges"] == "6"
+    assert g.info["unused vertices"] == 3
+    assert g.info["base V/E/F"] == "6 / 12 / 8 (V: used by faces)"
+    assert g.info["base χ, genus"] == "2, 0"  # over the used vertices; the file has 9 v lines
+    assert g.info["non-manifold edges, their ends"] == "0, 0"
+    g = build(mesh=path, scheme="loop", level=2)
+    assert g.info["level 2 V/E/F"] == "66 / 192 / 128" and g.info["level 2 χ"] == 2  # unused ones left out
+    assert np.abs(g.framed_points()).max() <= 1.0  # the camera frames the surface, not the stray (5, 5, 5)
+    assert g.info["vertices with several fans"] == 0 and g.info["non-orientable components"] == 0
+
+
+def test_orient_repairs_a_file_that_butterfly_refuses(tmp_path):
+    path = _octahedron_obj(tmp_path, flipped=(0, 5))
+    with pytest.raises(GeometryError, match="consistently oriented.*orient"):
+        build(mesh=path, scheme="butterfly", level=1)
+    g = build(mesh=path, scheme="butterfly", level=1, orient=True)
+    assert g.info["inconsistently oriented edges"] == "0 (orient flipped 2 faces)"
+    assert g.info["level 1 V/E/F"] == "18 / 48 / 32"
+    # the repaired surface faces outward: every triangle's normal points away from the centre
+    p = g.positions.reshape(-1, 3, 3) if g.positions.shape[0] == 3 * g.n_triangles else None
+    tri = g.positions[g.draws[0].indices.reshape(-1, 3)] if p is None else p
+    n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    assert (np.einsum("ij,ij->i", n, tri.mean(axis=1)) > 0).all()

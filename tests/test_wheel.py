@@ -52,3 +52,21 @@ def test_installed_wheel_renders(wheel, tmp_path):
     png = tmp_path / "wheel.png"
     _run(str(venv / "bin" / "tessera"), "render", "sphere", "--size", "64x48", "--out", str(png), cwd=tmp_path, env=env)
     assert Image.open(png).size == (64, 48)
+
+
+def test_a_foreign_geometry_package_is_named_in_one_line(tmp_path):
+    # tessera installs top-level `geometry` and `viewer`; a `geometry` from another distribution
+    # that shadows ours must be reported, not half-imported
+    fake = tmp_path / "geometry"
+    fake.mkdir()
+    (fake / "__init__.py").write_text("")
+    code = "import viewer"
+    env = {**os.environ, "PYTHONPATH": f"{tmp_path}{os.pathsep}{REPO}"}
+    r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, cwd=tmp_path)
+    assert r.returncode != 0
+    assert f"finds {fake / '__init__.py'}" in r.stderr and "its own virtual environment" in r.stderr
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    ok = subprocess.run([sys.executable, "-c", code], env={**os.environ, "PYTHONPATH": str(REPO)},
+                        capture_output=True, text=True, cwd=elsewhere)
+    assert ok.returncode == 0, ok.stderr

@@ -128,3 +128,13 @@ def test_wheel_zooms_right_drag_pans_double_click_reframes(driven):
     assert r["distance_after_wheel"] == pytest.approx(0.9**3)
     assert r["pan_after_right_drag"] < 0  # the scene follows the cursor to the right
     assert r["camera_after_double_click"] == [1.0, 0.0]
+
+
+def test_samples_above_the_context_are_drawn_with_its_maximum_and_a_note(driven):
+    """The window treats render.samples as `tessera render` does: a visible clamp with a note."""
+    _, r = driven
+    if r["max_samples"] >= 16:
+        pytest.skip("this context has 16 samples")
+    assert r["samples_drawn"] == max(n for n in (0, 1, 2, 4, 8, 16) if n <= r["max_samples"])
+    assert "render.samples=16" in r["samples_note"] and f"({r['max_samples']})" in r["samples_note"]
+    assert r["note_after_reset"] is None

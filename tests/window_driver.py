@@ -86,7 +86,7 @@ results["panel_drawn"] = float(before[:, : int(app.view_viewport()[0])].std())
 
 # 1. click the facet-normals checkbox found from imgui's item rectangle
 click(app, "display.facet_normals")
-results["normals_after_click"] = app.settings.params.normals
+results["normals_after_click"] = app.session.settings.params.normals
 after_click = grab(app, "facet")
 results["click_view_change"] = changed_fraction(view_of(app, before), view_of(app, after_click))
 
@@ -97,34 +97,34 @@ xdo("windowfocus", "--sync", wid)
 frames(app, 2)
 xdo("key", "w")
 frames(app, 4)
-results["wireframe_after_w"] = app.settings.display.wireframe
+results["wireframe_after_w"] = app.session.settings.display.wireframe
 after_w = grab(app, "wireframe")
 results["w_view_change"] = changed_fraction(view_of(app, after_click), view_of(app, after_w))
 
 # 3. a drag in the view orbits the camera; the panel did not take it
-azimuth = app.settings.camera.azimuth
+azimuth = app.session.settings.camera.azimuth
 xdo("mousedown", "1")
 frames(app, 2)
 xdo("mousemove_relative", "--", "60", "0")
 frames(app, 3)
 xdo("mouseup", "1")
 frames(app, 2)
-results["azimuth_change"] = app.settings.camera.azimuth - azimuth
+results["azimuth_change"] = app.session.settings.camera.azimuth - azimuth
 
 # 3b. the wheel zooms, a right-drag pans, a double-click re-frames
 xdo("click", "--repeat", "3", "--delay", "30", "4")  # wheel up
 frames(app, 3)
-results["distance_after_wheel"] = app.settings.camera.distance
+results["distance_after_wheel"] = app.session.settings.camera.distance
 xdo("mousedown", "3")
 frames(app, 2)
 xdo("mousemove_relative", "--", "40", "0")
 frames(app, 3)
 xdo("mouseup", "3")
 frames(app, 2)
-results["pan_after_right_drag"] = app.settings.camera.pan_x
+results["pan_after_right_drag"] = app.session.settings.camera.pan_x
 xdo("click", "--repeat", "2", "--delay", "80", "1")
 frames(app, 3)
-results["camera_after_double_click"] = [app.settings.camera.distance, app.settings.camera.pan_x]
+results["camera_after_double_click"] = [app.session.settings.camera.distance, app.session.settings.camera.pan_x]
 
 # 4. resize through the X server
 xdo("windowsize", "--sync", wid, "800", "500")
@@ -135,16 +135,16 @@ results["resized_image"] = list(resized.shape[1::-1])
 
 # 5. the Screenshot button writes PNG + JSON
 click(app, "screenshot")
-results["screenshot"] = app.status.screenshot
+results["screenshot"] = app.session.status.screenshot
 results["screenshot_view_size"] = list(app.view_viewport()[2:])
 
 # 6. bad input keeps the window alive and the last good scene on screen
 good = grab(app, "good")
-ok = app.set_value("sphere", "latitudes", 9999)
+ok = app.session.set_value("sphere", "latitudes", 9999)
 frames(app, 3)
 results["bad_value_applied"] = ok
-results["bad_value_error"] = app.status.error
-results["latitudes_after_bad_value"] = app.settings.params.latitudes
+results["bad_value_error"] = app.session.status.error
+results["latitudes_after_bad_value"] = app.session.settings.params.latitudes
 
 
 def broken(self, params):
@@ -152,22 +152,32 @@ def broken(self, params):
 
 
 SphereScene.build = broken
-app.set_value("sphere", "latitudes", 7)
+app.session.set_value("sphere", "latitudes", 7)
 frames(app, 3)
 failed = grab(app, "failed-build")
-results["build_error"] = app.status.error
-results["latitudes_after_failed_build"] = app.settings.params.latitudes
+results["build_error"] = app.session.status.error
+results["latitudes_after_failed_build"] = app.session.settings.params.latitudes
 results["failed_build_view_change"] = changed_fraction(view_of(app, good), view_of(app, failed))
 panel = failed[:, : app.view_viewport()[0]].astype(int)
 results["red_error_pixels"] = int(((panel[..., 0] > 200) & (panel[..., 1] < 100) & (panel[..., 2] < 100)).sum())
+
+# 6b. more MSAA samples than the context has: drawn with its maximum, and a note in the panel
+results["max_samples"] = app.ctx.max_samples
+app.session.set_value("render", "samples", 16)
+frames(app, 3)
+results["samples_note"] = app.session.status.note
+results["samples_drawn"] = app.session.samples
+app.session.set_value("render", "samples", 4)
+frames(app, 2)
+results["note_after_reset"] = app.session.status.note
 
 # 7. the curve editor: key 3 selects it; a control point is dragged with the real pointer
 xdo("mousemove", str(wx + 700), str(wy + 300))
 xdo("key", "3")
 frames(app, 4)
-results["scene_after_3"] = app.settings.scene
-before_points = app.settings.params.points
-sx, sy = app._screen_of(np.array(before_points))[2]
+results["scene_after_3"] = app.session.settings.scene
+before_points = app.session.settings.params.points
+sx, sy = app.view2d().to_window(np.array(before_points))[2]
 wx, wy = glfw.get_window_pos(window._window)
 xdo("mousemove", str(int(wx + sx)), str(int(wy + sy)))
 frames(app, 2)
@@ -177,19 +187,19 @@ xdo("mousemove_relative", "--", "30", "20")
 frames(app, 3)
 xdo("mouseup", "1")
 frames(app, 3)
-after_points = app.settings.params.points
+after_points = app.session.settings.params.points
 moved = np.array(after_points) - np.array(before_points)
 results["moved_points"] = [int(i) for i in np.flatnonzero(np.abs(moved).sum(axis=1) > 1e-9)]
-results["moved_on_screen"] = (app._screen_of(np.array(after_points))[2] - (sx, sy)).tolist()
-results["camera_after_point_drag"] = [app.settings.camera.azimuth, app.settings.camera.pan_x]
+results["moved_on_screen"] = (app.view2d().to_window(np.array(after_points))[2] - (sx, sy)).tolist()
+results["camera_after_point_drag"] = [app.session.settings.camera.azimuth, app.session.settings.camera.pan_x]
 click(app, "curve.add_point")
-results["points_after_add"] = len(app.settings.params.points)
+results["points_after_add"] = len(app.session.settings.params.points)
 grab(app, "curve")
 
 # 8. terrain: while a slider moves, a 513^2 grid is previewed at 257^2, then built in full
-app.select_scene("terrain")
+app.session.select_scene("terrain")
 frames(app, 2)
-app.set_value("terrain", "size", 9)
+app.session.set_value("terrain", "size", 9)
 frames(app, 1)
 results["terrain_grid_while_moving"] = app.mesh.stats["grid"]
 import time  # noqa: E402
@@ -203,25 +213,25 @@ results["terrain_grid_at_rest"] = app.mesh.stats["grid"]
 
 # 9. a dropped .obj opens in the subdivision scene (the glfw drop callback calls open_files)
 suzanne = str(Path(__file__).resolve().parents[1] / "assets" / "suzanne.obj")
-app.open_files([suzanne])
+app.session.open_files([suzanne])
 for _ in range(500):
     frames(app, 1)
     if "base V/E/F" in app.mesh.stats:
         break
-results["after_drop"] = [app.settings.scene, app.settings.params.mesh, app.mesh.stats.get("base V/E/F")]
-app.open_files(["/tmp/picture.png"])
-results["drop_error"] = app.status.error
+results["after_drop"] = [app.session.settings.scene, app.session.settings.params.mesh, app.mesh.stats.get("base V/E/F")]
+app.session.open_files(["/tmp/picture.png"])
+results["drop_error"] = app.session.status.error
 
 # 10. a slow build (bunny, Loop level 4: 1.28M triangles) runs in the background
-app.set_value("subdivision", "mesh", "bunny")
-app.set_value("subdivision", "scheme", "loop")
+app.session.set_value("subdivision", "mesh", "bunny")
+app.session.set_value("subdivision", "scheme", "loop")
 frames(app, 3)
-app.set_value("subdivision", "level", 4)
+app.session.set_value("subdivision", "level", 4)
 t0 = time.perf_counter()
 app.frame()
 app.window.swap_buffers()
 results["slow_build_first_frame_s"] = time.perf_counter() - t0
-results["slow_build_status"] = app.status.building
+results["slow_build_status"] = app.session.status.building
 frame_times, done = [], False
 for _ in range(3000):
     t1 = time.perf_counter()

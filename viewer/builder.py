@@ -80,7 +80,8 @@ class SceneBuilder:
         except Exception as exc:  # a bug must not take the window down
             self._done()
             traceback.print_exception(exc, file=sys.stderr)
-            raise BuildFailed(f"internal error building {key[0]!r}: {type(exc).__name__}: {exc}") from None
+            raise BuildFailed(f"internal error building {key[0]!r}: {type(exc).__name__}: {exc} "
+                              "(a bug: the traceback is on stderr)") from None
         self._done()
         mesh = self._meshes[key] = GpuMesh(self.ctx, geometry)
         while len(self._meshes) > MESH_CACHE:

@@ -71,16 +71,24 @@ def _apply_render_args(settings: Settings, args) -> Settings:
     return settings
 
 
-def settings_from_args(args) -> Settings:
-    if args.settings:
-        settings = Settings.load(args.settings)
-        if args.scene and args.scene != settings.scene:
-            raise SettingsError(f"scene {args.scene!r} conflicts with {args.settings}, which is for scene {settings.scene!r}")
-    elif args.scene:
-        settings = Settings.default(args.scene)
-    else:
+def start_settings(settings_file: str | None, scene: str | None, default_scene: str | None = None) -> Settings:
+    """The settings a run starts from, the same for the window and `tessera render`: the file,
+    else the scene's defaults. A scene named beside a file must be the file's own: anything else
+    is an error, not a choice between them."""
+    if settings_file:
+        settings = Settings.load(settings_file)
+        if scene and scene != settings.scene:
+            raise SettingsError(f"scene {scene!r} conflicts with {settings_file}, which is for scene {settings.scene!r}; "
+                                "give one of them, or the file's scene")
+        return settings
+    scene = scene or default_scene
+    if not scene:
         raise SettingsError("render needs a scene name or --settings FILE; see `tessera scenes`")
-    return _apply_render_args(settings, args)
+    return Settings.default(scene)
+
+
+def settings_from_args(args) -> Settings:
+    return _apply_render_args(start_settings(args.settings, args.scene), args)
 
 
 def _check_writable(path: Path) -> None:
@@ -98,13 +106,15 @@ def _backend(args) -> str | None:
 
 
 def cmd_render(args) -> int:
-    from viewer.offscreen import OffscreenRenderer, save_png
+    from viewer.images import save_png
+    from viewer.offscreen import OffscreenRenderer
 
     settings = settings_from_args(args)
     out = Path(args.out or f"{settings.scene}.png")
     _check_writable(out)
     renderer = OffscreenRenderer(_backend(args))
     try:
+        settings = renderer.fit_and_note(settings)  # so the JSON written below records what was drawn
         t0 = time.perf_counter()
         image, stats = renderer.render(settings)
         ms = (time.perf_counter() - t0) * 1e3
@@ -172,12 +182,7 @@ def cmd_info(args) -> int:
 
 def cmd_default(args) -> int:
     """The main job: the window where there is a display, else the gallery offscreen into out/."""
-    if args.window_settings:
-        settings = Settings.load(args.window_settings)
-        if args.scene and args.scene != settings.scene:
-            settings = Settings.default(args.scene)
-    else:
-        settings = Settings.default(args.scene or next(iter(_scenes())))
+    settings = start_settings(args.window_settings, args.scene, next(iter(_scenes())))
     for assignment in args.window_set:
         settings = settings.with_override(assignment)
     size = parse_size(args.window_size)

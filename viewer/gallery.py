@@ -8,16 +8,10 @@ from typing import Callable
 import numpy as np
 from PIL import Image, ImageDraw
 
-from viewer.offscreen import OffscreenRenderer, save_png
+from viewer.images import save_png
+from viewer.offscreen import OffscreenRenderer
 from viewer.scenes import SCENES
 from viewer.settings import Settings
-
-
-def preset_settings(scene: str, preset: str) -> Settings:
-    settings = Settings.default(scene)
-    for section, values in SCENES[scene].presets[preset].items():
-        settings = settings.with_values(section, **values)
-    return settings
 
 
 def all_presets() -> list[tuple[str, str]]:
@@ -41,7 +35,7 @@ def render_gallery(out: Path, adjust: Callable[[Settings], Settings] = lambda s:
     written, shots = [], []
     try:
         for scene, preset in all_presets():
-            settings = adjust(preset_settings(scene, preset))
+            settings = renderer.fit_and_note(adjust(Settings.preset(scene, preset)))
             image, _ = renderer.render(settings)
             path = save_png(image, out / f"{scene}-{preset}.png")
             settings.save(path.with_suffix(".json"))

@@ -2,18 +2,17 @@
 
 from __future__ import annotations
 
-from pathlib import Path
+import sys
 
 import moderngl
 import numpy as np
-from PIL import Image
 
 from viewer.context import activate, create_context
-from viewer.errors import SettingsError, TesseraError
+from viewer.errors import SettingsError
 from viewer.gpu import GpuMesh
 from viewer.renderer import Renderer
 from viewer.scenes import get_scene
-from viewer.settings import Settings
+from viewer.settings import Settings, fit_samples
 
 
 class RenderTarget:
@@ -62,9 +61,24 @@ class OffscreenRenderer:
         self.ctx, self.backend = ctx, backend
         self.renderer = Renderer(ctx)
         self._target: RenderTarget | None = None
+        self._noted: set[str] = set()
+
+    def fit(self, settings: Settings) -> tuple[Settings, str | None]:
+        """The settings this context can draw: `render.samples` clamped to its maximum, and the
+        note to show when it was (see settings.fit_samples). Callers fit before they render."""
+        return fit_samples(settings, self.ctx.max_samples)
+
+    def fit_and_note(self, settings: Settings) -> Settings:
+        """fit(), printing its note as one line on stderr (once per run of a command: the gallery
+        fits every preset with the same samples). The window shows the same note in its panel."""
+        settings, note = self.fit(settings)
+        if note and note not in self._noted:
+            self._noted.add(note)
+            print(f"tessera: note: {note}", file=sys.stderr)
+        return settings
 
     def target(self, size: tuple[int, int], samples: int) -> RenderTarget:
-        if samples > self.ctx.max_samples:
+        if samples > self.ctx.max_samples:  # a caller that did not fit() first
             raise SettingsError(f"render.samples={samples} is more than this GL context allows ({self.ctx.max_samples})")
         samples = 0 if samples <= 1 else samples
         t = self._target
@@ -100,14 +114,3 @@ class OffscreenRenderer:
         if self._target is not None:
             self._target.release()
         self.ctx.release()
-
-
-def save_png(image: np.ndarray, path: str | Path) -> Path:
-    path = Path(path)
-    try:
-        if path.parent and not path.parent.exists():
-            path.parent.mkdir(parents=True, exist_ok=True)
-        Image.fromarray(image).save(path, format="PNG")
-    except (OSError, ValueError) as exc:
-        raise TesseraError(f"cannot write {path}: {getattr(exc, 'strerror', None) or exc}") from None
-    return path

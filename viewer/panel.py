@@ -1,23 +1,22 @@
 """The imgui panel, generated from the parameter declarations.
 
 `Panel.draw` only reads the current settings and returns what the user asked for as actions;
-the app validates and applies them, so the panel never holds state the settings do not.
+the session validates and applies them, so the panel never holds state the settings do not.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Any
-
 from imgui_bundle import imgui
 
-from viewer.params import Color, Numbers, ParamSpec, Points2D, specs
+from viewer.actions import Action, ActionKind
+from viewer.params import Color, Numbers, ParamSpec, specs
 from viewer.scenes import SCENES
+from viewer.session import Status, facet_choice
 from viewer.settings import CameraParams, DisplayParams, Settings
 
 ERROR_COLOR = imgui.ImVec4(0.95, 0.25, 0.22, 1.0)
 MUTED = imgui.ImVec4(0.65, 0.67, 0.72, 1.0)
-BUILDING_COLOR = imgui.ImVec4(0.95, 0.78, 0.30, 1.0)
+BUILDING_COLOR = NOTE_COLOR = imgui.ImVec4(0.95, 0.78, 0.30, 1.0)
 PANEL_WIDTH = 330.0  # points; the 3D view takes the rest of the window
 BACKGROUND = (0.18, 0.18, 0.19)
 LABEL_WIDTH = 112.0  # points kept right of each widget for its label
@@ -36,34 +35,6 @@ HELP = (
     ("H", "hide / show this panel"),
     ("Esc", "quit"),
 )
-
-
-@dataclass(frozen=True)
-class Action:
-    kind: str  # "set", "scene", "screenshot", "reset_camera", "toggle_facet"
-    section: str = ""
-    key: str = ""
-    value: Any = None
-
-
-@dataclass
-class PanelStatus:
-    """What the panel shows besides the settings."""
-
-    stats: dict = field(default_factory=dict)
-    frame_ms: float = 0.0
-    renderer: str = ""
-    error: str | None = None
-    screenshot: str | None = None
-    building: str | None = None  # a scene build in progress on the worker thread
-
-
-def facet_choice(settings: Settings) -> bool | None:
-    """Whether the scene shows facet normals; None when it has no facet/vertex choice."""
-    for s in specs(type(settings.params)):
-        if s.name == "normals" and s.choices and "facet" in s.choices:
-            return settings.params.normals == "facet"
-    return None
 
 
 class Panel:
@@ -86,7 +57,7 @@ class Panel:
         ImguiRenderer)."""
         gui.fill((0, 0, int(round(self.width * framebuffer_scale)), framebuffer_size[1]), BACKGROUND)
 
-    def draw(self, settings: Settings, status: PanelStatus, height: float) -> list[Action]:
+    def draw(self, settings: Settings, status: Status, height: float) -> list[Action]:
         actions: list[Action] = []
         self.item_rects = {}
         imgui.set_next_window_pos((0.0, 0.0))
@@ -99,28 +70,29 @@ class Panel:
         labels = [f"{i + 1}  {n}" for i, n in enumerate(names)]
         changed, index = imgui.combo("scene", names.index(settings.scene), labels)
         if changed:
-            actions.append(Action("scene", value=names[index]))
+            actions.append(Action(ActionKind.SCENE, value=names[index]))
         imgui.text_colored(MUTED, SCENES[settings.scene].title)
         if status.building:
             imgui.text_colored(BUILDING_COLOR, status.building)
-        if status.error:
-            imgui.push_text_wrap_pos(self.width - 12 * self.ui_scale)
-            imgui.text_colored(ERROR_COLOR, status.error)
-            imgui.pop_text_wrap_pos()
+        for color, text in ((ERROR_COLOR, status.error), (NOTE_COLOR, status.note)):
+            if text:
+                imgui.push_text_wrap_pos(self.width - 12 * self.ui_scale)
+                imgui.text_colored(color, text)
+                imgui.pop_text_wrap_pos()
 
         if imgui.collapsing_header(f"{settings.scene} parameters", imgui.TreeNodeFlags_.default_open):
             actions += self._section(settings.scene, settings.params)
             scene = SCENES[settings.scene]
             if any(sp.name == "seed" for sp in specs(type(settings.params))):
                 if imgui.button("randomize seed"):
-                    actions.append(Action("randomize_seed"))
-            if hasattr(scene, "add_point"):
+                    actions.append(Action(ActionKind.RANDOMIZE_SEED))
+            if scene.point_editing:
                 if imgui.button("add point"):
-                    actions.append(Action("add_point"))
+                    actions.append(Action(ActionKind.ADD_POINT))
                 self._remember(f"{settings.scene}.add_point")
                 imgui.same_line()
                 if imgui.button("remove point"):
-                    actions.append(Action("remove_point"))
+                    actions.append(Action(ActionKind.REMOVE_POINT))
                 imgui.text_colored(MUTED, "drag the points in the view")
 
         if imgui.collapsing_header("display", imgui.TreeNodeFlags_.default_open):
@@ -130,16 +102,16 @@ class Panel:
                 self._remember("display.facet_normals")
                 imgui.set_item_tooltip("Facet normals instead of smooth vertex normals")
                 if clicked:
-                    actions.append(Action("toggle_facet"))
+                    actions.append(Action(ActionKind.TOGGLE_FACET))
             actions += self._section("display", settings.display, DisplayParams)
 
         if imgui.collapsing_header("camera"):
             actions += self._section("camera", settings.camera, CameraParams)
         if imgui.button("Reset camera (R)"):
-            actions.append(Action("reset_camera"))
+            actions.append(Action(ActionKind.RESET_CAMERA))
         imgui.same_line()
         if imgui.button("Screenshot (S)"):
-            actions.append(Action("screenshot"))
+            actions.append(Action(ActionKind.SCREENSHOT))
         self._remember("screenshot")
         if status.screenshot:
             imgui.text_colored(MUTED, f"saved {status.screenshot}")
@@ -177,7 +149,7 @@ class Panel:
             value = getattr(obj, spec.name)
             # a scene may narrow an integer slider and label its value (subdivision: the level
             # stops at the face budget and shows the face count)
-            hint = scene.slider(obj, spec.name) if scene is not None and hasattr(scene, "slider") else None
+            hint = scene.slider(obj, spec.name) if scene is not None else None
             if spec.is_list:
                 changed, new = _list_widget(spec, section, value)
             elif hint is not None and spec.type is int:
@@ -190,7 +162,7 @@ class Panel:
             if spec.help:
                 imgui.set_item_tooltip(spec.help)
             if changed and new != value:
-                actions.append(Action("set", section, spec.name, new))
+                actions.append(Action(ActionKind.SET, section, spec.name, new))
         return actions
 
     def _remember(self, key: str) -> None:

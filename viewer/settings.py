@@ -49,7 +49,8 @@ class RenderParams:
 
     width: int = param(800, min=16, max=8192, help="Image width in pixels")
     height: int = param(600, min=16, max=8192, help="Image height in pixels")
-    samples: int = param(4, choices=(0, 1, 2, 4, 8, 16), help="MSAA samples (0 = off); more than the GL context offers is an error")
+    samples: int = param(4, choices=(0, 1, 2, 4, 8, 16),
+                         help="MSAA samples (0 = off); more than the GL context offers is clamped to its maximum, with a note")
 
 
 SHARED = {"display": DisplayParams, "camera": CameraParams, "render": RenderParams}
@@ -68,6 +69,19 @@ class Settings:
         from viewer.scenes import get_scene
 
         return cls(scene=scene, params=get_scene(scene).Params())
+
+    @classmethod
+    def preset(cls, scene: str, preset: str) -> "Settings":
+        """The defaults with one of the scene's presets applied (the gallery's and golden cases')."""
+        from viewer.scenes import get_scene
+
+        presets = get_scene(scene).presets
+        if preset not in presets:
+            raise SettingsError(f"scene {scene!r} has no preset {preset!r}; valid presets: {', '.join(presets)}")
+        settings = cls.default(scene)
+        for section, values in presets[preset].items():
+            settings = settings.with_values(section, **values)
+        return settings
 
     def section(self, name: str):
         if name == self.scene:
@@ -145,7 +159,23 @@ class Settings:
         return cls.from_json_dict(data, str(path))
 
     def save(self, path: str | Path) -> None:
-        Path(path).write_text(self.to_json(), encoding="utf-8")
+        try:
+            Path(path).write_text(self.to_json(), encoding="utf-8")
+        except OSError as exc:
+            raise SettingsError(f"cannot write {path}: {exc.strerror or exc}") from None
+
+
+def fit_samples(settings: Settings, max_samples: int | None) -> tuple[Settings, str | None]:
+    """`render.samples` as a GL context with `max_samples` can draw them: above its maximum, the
+    largest valid count it allows, and a note that says so (the CLI prints it, the window's panel
+    shows it, and settings written afterwards record the samples actually used)."""
+    asked = settings.render.samples
+    if max_samples is None or asked <= max(max_samples, 1):
+        return settings, None
+    valid = spec_of(RenderParams, "samples", "render").choices
+    used = max(n for n in valid if n <= max(max_samples, 1))
+    note = f"render.samples={asked} is more than this GL context allows ({max_samples}); drawing with {used}"
+    return dataclasses.replace(settings, render=dataclasses.replace(settings.render, samples=used)), note
 
 
 def _first_key(settings: Settings) -> str:

@@ -128,13 +128,47 @@ class SceneGeometry:
 
 
 class Scene:
-    """Subclasses set name, title, Params (a frozen dataclass of `param` fields) and presets."""
+    """Subclasses set name, title, Params (a frozen dataclass of `param` fields) and presets, and
+    write build(). The hooks below are the scene protocol: every scene has them, and the
+    defaults mean "this scene has no such thing"; a scene overrides those it offers."""
 
     name: ClassVar[str]
     title: ClassVar[str]
     Params: ClassVar[type]
     presets: ClassVar[dict[str, dict[str, dict[str, Any]]]] = {"default": {}}
-    """Gallery presets: name -> {section: {key: value}}."""
+    """Gallery presets: name -> {section: {key: value}}; the golden cases refer to them too."""
+    point_editing: ClassVar[bool] = False
+    """The panel offers "add point" / "remove point" (add_point, remove_point)."""
 
     def build(self, params) -> SceneGeometry:
         raise NotImplementedError
+
+    @staticmethod
+    def preview(params):
+        """A cheaper stand-in for `params` while they keep changing (a slider being dragged);
+        `params` itself when the scene has none."""
+        return params
+
+    @staticmethod
+    def handles(params) -> np.ndarray:
+        """The points of a 2D scene that can be dragged in the view, (K, 2); none by default."""
+        return np.zeros((0, 2))
+
+    @staticmethod
+    def move_handle(params, index: int, xy: tuple[float, float]):
+        """`params` with handle `index` moved to `xy` in the plane."""
+        return params
+
+    @staticmethod
+    def add_point(params):
+        return params
+
+    @staticmethod
+    def remove_point(params):
+        return params
+
+    @staticmethod
+    def slider(params, key: str) -> tuple[int, str] | None:
+        """For an integer parameter: (highest value to offer, a label for the current value), or
+        None for the declared range. Called every frame the panel shows it: keep it cheap."""
+        return None

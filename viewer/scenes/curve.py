@@ -65,11 +65,13 @@ class CurveScene(Scene):
     name = "curve"
     title = "Bézier curves: de Casteljau, piecewise, rational"
     Params = CurveParams
+    point_editing = True
     presets = {
         "construction": {},
         "few-samples": {"curve": {"samples": 4, "sample_points": True, "construction": False}},
         "piecewise": {"curve": {"kind": "piecewise", "points": PIECEWISE_POINTS, "t": 0.45}},
-        "circle": {"curve": {"kind": "rational", "preset": "circle", "hull": True}},
+        "hull": {"curve": {"hull": True}},
+        "circle": {"curve": {"kind": "rational", "preset": "circle", "construction": False}},
         "semicircle": {"curve": {"kind": "rational", "preset": "semicircle", "t": 0.3}},
     }
 

@@ -24,6 +24,22 @@ def teapot_patches() -> np.ndarray:
     return np.stack(read_bpt(asset_dir() / "teapot.bpt"))
 
 
+EVALUATION = dict(choices=("gpu", "cpu"), help="Tessellate in shaders (gpu) or evaluate with numpy and upload (cpu)")
+NORMALS = dict(choices=("vertex", "facet"), help="Analytic normals dS/du x dS/dv, or facet normals of the tessellated triangles")
+
+
+@dataclass(frozen=True)
+class BicubicParams:
+    """What both patch scenes share, and all that patch_geometry reads; a scene's own fields
+    (and its own defaults) come in a subclass."""
+
+    tess_level: int = param(8, min=1, max=64, step=1, help="Tessellation level: each patch becomes 2 L^2 triangles")
+    evaluation: str = param("gpu", **EVALUATION)
+    normals: str = param("vertex", **NORMALS)
+    control_net: bool = param(False, help="Show the 4x4 control nets")
+    isolines: int = param(0, min=0, max=16, step=1, help="Isoparametric lines per patch and direction (0: none)")
+
+
 def control_net(control: np.ndarray) -> list[Lines]:
     """Rows and columns of each control grid as segments, and the control points as dots."""
     rows = np.stack([control[:, :, :-1], control[:, :, 1:]], axis=3).reshape(-1, 3)
@@ -44,10 +60,9 @@ def cpu_isolines(control: np.ndarray, lines: int) -> Lines:
     return Lines(np.concatenate(segments), "lines", (0.12, 0.16, 0.30), 1.2)
 
 
-def patch_geometry(control: np.ndarray, p) -> SceneGeometry:
-    """Shared by both scenes: p has tess_level, evaluation, normals, control_net, isolines.
-    The camera frames the control points, so the view is the same at every level and for both
-    evaluations."""
+def patch_geometry(control: np.ndarray, p: BicubicParams) -> SceneGeometry:
+    """Shared by both scenes. The camera frames the control points, so the view is the same at
+    every level and for both evaluations."""
     level, count = p.tess_level, len(control)
     info = {"patches": count, "tessellated triangles": count * 2 * level * level}
     lines = control_net(control) if p.control_net else []
@@ -66,17 +81,9 @@ def patch_geometry(control: np.ndarray, p) -> SceneGeometry:
     return SceneGeometry(positions, normals, [Draw("triangles", faces)], info=info, lines=lines, frame=control)
 
 
-EVALUATION = dict(choices=("gpu", "cpu"), help="Tessellate in shaders (gpu) or evaluate with numpy and upload (cpu)")
-NORMALS = dict(choices=("vertex", "facet"), help="Analytic normals dS/du x dS/dv, or facet normals of the tessellated triangles")
-
-
 @dataclass(frozen=True)
-class TeapotParams:
-    tess_level: int = param(8, min=1, max=64, step=1, help="Tessellation level: each patch becomes 2 L^2 triangles")
-    evaluation: str = param("gpu", **EVALUATION)
-    normals: str = param("vertex", **NORMALS)
-    control_net: bool = param(False, help="Show the 4x4 control nets")
-    isolines: int = param(0, min=0, max=16, step=1, help="Isoparametric lines per patch and direction (0: none)")
+class TeapotParams(BicubicParams):
+    pass
 
 
 class TeapotScene(Scene):
@@ -85,10 +92,11 @@ class TeapotScene(Scene):
     Params = TeapotParams
     presets = {
         "level-8": {},
-        "level-2": {"teapot": {"tess_level": 2}, "display": {"wireframe": True}},
-        "facet": {"teapot": {"tess_level": 4, "normals": "facet"}},
-        "control-net": {"teapot": {"control_net": True, "tess_level": 12}},
-        "isolines": {"teapot": {"isolines": 5}},
+        "level-2": {"teapot": {"tess_level": 2}},
+        "level-32": {"teapot": {"tess_level": 32}},
+        "facet": {"teapot": {"tess_level": 3, "normals": "facet"}},
+        "control-net": {"teapot": {"control_net": True, "tess_level": 10}},
+        "isolines": {"teapot": {"isolines": 5, "tess_level": 10}},
     }
 
     def build(self, p: TeapotParams) -> SceneGeometry:
@@ -101,14 +109,12 @@ def _wave() -> tuple[float, ...]:
 
 
 @dataclass(frozen=True)
-class PatchParams:
-    heights: Numbers = param(_wave(), min=-3.0, max=3.0, length=(16, 16),
-                             help="z of the 16 control points, row by row (x, y on a regular grid)")
+class PatchParams(BicubicParams):
     tess_level: int = param(16, min=1, max=64, step=1, help="Tessellation level: the patch becomes 2 L^2 triangles")
-    evaluation: str = param("gpu", **EVALUATION)
-    normals: str = param("vertex", **NORMALS)
     control_net: bool = param(True, help="Show the 4x4 control net")
     isolines: int = param(6, min=0, max=16, step=1, help="Isoparametric lines per direction (0: none)")
+    heights: Numbers = param(_wave(), min=-3.0, max=3.0, length=(16, 16),
+                             help="z of the 16 control points, row by row (x, y on a regular grid)")
 
 
 class PatchScene(Scene):

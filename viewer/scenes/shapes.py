@@ -30,6 +30,7 @@ class ShapesScene(Scene):
         "cube-facet": {"shapes": {"shape": "cube", "normals": "facet"}},
         "cube-vertex": {"shapes": {"shape": "cube", "normals": "vertex"}},
         "icosahedron": {"shapes": {"shape": "icosahedron"}, "display": {"wireframe": True}},
+        "icosahedron-facet": {"shapes": {"shape": "icosahedron"}},
         "icosphere": {"shapes": {"shape": "icosphere", "normals": "vertex", "icosphere_level": 3}},
     }
 

@@ -24,12 +24,14 @@ class SphereScene(Scene):
     name = "sphere"
     title = "UV sphere: triangle strips and fans"
     Params = SphereParams
+    COARSE = {"latitudes": 8, "longitudes": 16}
     presets = {
-        "strips": {"sphere": {"latitudes": 8, "longitudes": 16}, "display": {"strip_colors": True}},
-        "list": {"sphere": {"latitudes": 8, "longitudes": 16, "layout": "list"}, "display": {"strip_colors": True}},
-        "facet": {"sphere": {"normals": "facet"}},
-        "vertex": {"sphere": {"normals": "vertex"}},
-        "normal-vectors": {"sphere": {"latitudes": 8, "longitudes": 16}, "display": {"normal_vectors": True, "normal_length": 0.15, "wireframe": True}},
+        "strips": {"sphere": COARSE, "display": {"strip_colors": True}},
+        "list": {"sphere": {**COARSE, "layout": "list"}, "display": {"strip_colors": True}},
+        "facet": {"sphere": {**COARSE, "normals": "facet"}},
+        "vertex": {"sphere": {**COARSE, "normals": "vertex"}},
+        "wireframe": {"sphere": COARSE, "display": {"wireframe": True}},
+        "normal-vectors": {"sphere": COARSE, "display": {"normal_vectors": True, "normal_length": 0.2}},
     }
 
     def build(self, p: SphereParams) -> SceneGeometry:

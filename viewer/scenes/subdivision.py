@@ -10,9 +10,10 @@ from pathlib import Path
 import numpy as np
 
 from geometry import primitives
-from geometry.errors import GeometryError
-from geometry.halfedge import mesh_stats
-from geometry.io_obj import read_obj
+from geometry.connectivity.orientation import orient_consistently, orient_faces
+from geometry.errors import GeometryError, TesseraError
+from geometry.meshcheck import mesh_stats
+from geometry.obj import read_obj
 from geometry.polymesh import PolyMesh
 from geometry.subdivision import SCHEMES, max_level, predict_faces, subdivide_levels
 from viewer.params import param
@@ -21,6 +22,7 @@ from viewer.scenes.base import Draw, Lines, Scene, SceneGeometry
 from viewer.scenes.shading import triangle_list_geometry
 
 MAX_FACES = 2_000_000  # the face budget: a level over it is refused before any work
+MAX_LEVEL = 8
 EDGE_COUNT_FACES = 300_000  # above this the result's edges (for E and χ) are not counted: ~1 s
 ASSETS = {
     "bunny": "bunny.obj",
@@ -39,12 +41,14 @@ EDGE_COLOR = (0.10, 0.10, 0.12)
 class SubdivisionParams:
     mesh: str = param("cube", help=f"A built-in mesh ({', '.join(BUILT_IN)}) or the path of an .obj file")
     scheme: str = param("catmull-clark", choices=SCHEMES, help="Subdivision scheme")
-    level: int = param(2, min=0, max=8, step=1, help="Subdivision steps (refused above the face budget)")
+    level: int = param(2, min=0, max=MAX_LEVEL, step=1, help="Subdivision steps (refused above the face budget)")
     cage: bool = param(True, help="Show the control cage (the base mesh's edges)")
     edges: bool = param(False, help="Show the polygon edges of the result (quads stay quads)")
     normals: str = param("vertex", choices=("vertex", "facet", "file"),
                          help="Averaged vertex normals, facet normals, or the OBJ file's own normals (level 0)")
     up: str = param("y", choices=("y", "z"), help="The up axis of OBJ files (most are y-up; the view is z-up)")
+    orient: bool = param(False, help="Orient the faces consistently before subdividing: flip faces that disagree "
+                                     "with their neighbours, closed parts outward (a file's own order otherwise)")
 
 
 def _cube_quads() -> PolyMesh:
@@ -55,9 +59,12 @@ def _cube_quads() -> PolyMesh:
 
 
 @lru_cache(maxsize=16)
-def base_mesh(name: str, stamp: float = 0.0, up: str = "y"):
+def base_mesh(name: str, stamp: float = 0.0, up: str = "y", orient: bool = False):
     """The base mesh by name or path (stamp: the file's mtime, so an edited file is read again).
-    OBJ files with y up are turned to z up by a rotation of 90° about x (orientation kept)."""
+    OBJ files with y up are turned to z up by a rotation of 90° about x (orientation kept);
+    with `orient` its faces are flipped to agree with their neighbours (closed parts outward)."""
+    if orient:
+        return orient_consistently(base_mesh(name, stamp, up))[0]
     if name == "cube":
         return _cube_quads()
     if name in ("tetrahedron", "octahedron", "icosahedron"):
@@ -84,7 +91,11 @@ def file_normals_geometry(name: str, p) -> tuple[np.ndarray, np.ndarray, np.ndar
     if name in BUILT_IN and name not in ASSETS:
         raise GeometryError(f"subdivision.normals=file: {name!r} is built in and has no file; valid: vertex, facet")
     obj = read_obj(path)
-    corners = obj.to_polymesh().triangulate_corners()
+    poly = obj.to_polymesh()
+    corners = poly.triangulate_corners()
+    if p.orient:  # the triangles of flipped faces run the other way; their normals stay the file's
+        flip = orient_faces(poly).flip[poly.corner_face[corners[:, 0]]]
+        corners[flip] = corners[flip][:, [0, 2, 1]]
     vn = obj.face_normals[corners]
     if (vn < 0).any():
         raise GeometryError(f"subdivision.normals=file: {path} has faces without normals (no v//vn); "
@@ -105,19 +116,69 @@ def _mesh_key(name: str) -> tuple[str, float]:
 
 
 @lru_cache(maxsize=32)
-def subdivided(name: str, stamp: float, up: str, scheme: str, level: int):
+def subdivided(name: str, stamp: float, up: str, orient: bool, scheme: str, level: int):
     """Level `level` of `scheme`, built from the cached level below it (so a slider is cheap)."""
-    base = base_mesh(name, stamp, up)
+    base = base_mesh(name, stamp, up, orient)
     if level == 0:
         return base
-    previous = subdivided(name, stamp, up, scheme, level - 1) if level > 1 else base
+    previous = subdivided(name, stamp, up, orient, scheme, level - 1) if level > 1 else base
     return next(iter(subdivide_levels(previous, scheme, 1, max_faces=MAX_FACES)))
 
 
+@lru_cache(maxsize=64)
+def level_range(name: str, stamp: float, up: str, scheme: str) -> tuple[int, tuple[int, ...]] | None:
+    """The level slider's top (the highest level under the face budget) and the predicted faces
+    of levels 0..MAX_LEVEL: once per mesh and scheme, as the panel asks for them every frame.
+    None for a mesh that cannot be read (cached too, so a bad file is not parsed every frame;
+    the build shows why)."""
+    try:
+        base = base_mesh(name, stamp, up)
+    except TesseraError:
+        return None
+    top = max_level(scheme, base, MAX_FACES, limit=MAX_LEVEL)
+    return top, tuple(predict_faces(scheme, base, level) for level in range(MAX_LEVEL + 1))
+
+
 @lru_cache(maxsize=16)
-def base_stats(name: str, stamp: float, up: str) -> dict:
-    """The half-edge checks of the base mesh, for the stats panel (cached: 0.1-0.5 s on big meshes)."""
-    return mesh_stats(base_mesh(name, stamp, up)).summary()
+def base_stats(name: str, stamp: float, up: str, orient: bool):
+    """The mesh checks of the base mesh, for the stats panel (cached: 0.1-0.5 s on big meshes)."""
+    return mesh_stats(base_mesh(name, stamp, up, orient))
+
+
+@lru_cache(maxsize=16)
+def flipped_faces(name: str, stamp: float, up: str) -> int:
+    return int(orient_faces(base_mesh(name, stamp, up)).flip.sum())
+
+
+def stats_lines(s, flipped: int | None) -> dict:
+    """The base mesh's checks as panel lines; V, χ and the genus count the vertices faces use."""
+    orientation = str(len(s.inconsistent_edges))
+    if flipped is not None:
+        orientation += f" (orient flipped {flipped} faces)"
+    return {
+        "base V/E/F": f"{s.n_vertices} / {s.n_edges} / {s.n_faces} (V: used by faces)",
+        "base χ, genus": f"{s.euler_characteristic}, {s.genus}",
+        "unused vertices": len(s.unreferenced_vertices),
+        "boundary loops": s.n_boundary_loops,
+        "non-manifold edges, their ends": f"{len(s.non_manifold_edges)}, {len(s.non_manifold_edge_vertices)}",
+        "vertices with several fans": len(s.multi_fan_vertices),
+        "inconsistently oriented edges": orientation,
+        "non-orientable components": s.non_orientable_components,
+        "extraordinary vertices": len(s.extraordinary_vertices),
+        "valences": dict(s.valence_histogram),
+    }
+
+
+def _used(mesh) -> np.ndarray:
+    """(V,) bool: the vertices faces use (subdivision carries a file's unused ones along)."""
+    poly = mesh if isinstance(mesh, PolyMesh) else PolyMesh.from_trimesh(mesh)
+    used = np.zeros(poly.n_vertices, dtype=bool)
+    used[poly.face_indices] = True
+    return used
+
+
+def _used_vertices(mesh) -> int:
+    return int(np.count_nonzero(_used(mesh)))
 
 
 def _edges(mesh) -> np.ndarray:
@@ -131,10 +192,11 @@ class SubdivisionScene(Scene):
     title = "Subdivision surfaces: Loop, Catmull-Clark, Butterfly, √3"
     Params = SubdivisionParams
     presets = {
-        "cube-cc": {},
+        **{f"cube-cc-{k}": {"subdivision": {"level": k, "edges": True}} for k in range(4)},
         "icosahedron-loop": {"subdivision": {"mesh": "icosahedron", "scheme": "loop", "level": 2}},
         "spot-cage-cc": {"subdivision": {"mesh": "spot_cage", "level": 2}},
-        "bunny-butterfly": {"subdivision": {"mesh": "bunny", "scheme": "butterfly", "level": 1, "cage": False}},
+        "bunny-loop": {"subdivision": {"mesh": "bunny", "scheme": "loop", "level": 1, "cage": False}},
+        "octahedron-butterfly": {"subdivision": {"mesh": "octahedron", "scheme": "butterfly", "level": 2, "edges": True}},
         "octahedron-sqrt3": {"subdivision": {"mesh": "octahedron", "scheme": "sqrt3", "level": 2, "edges": True}},
     }
 
@@ -143,34 +205,29 @@ class SubdivisionScene(Scene):
         """The level slider stops at the face budget and shows the level's face count."""
         if key != "level":
             return None
-        try:
-            name, stamp = _mesh_key(p.mesh)
-            base = base_mesh(name, stamp, p.up)
-        except (GeometryError, OSError):
+        levels = level_range(*_mesh_key(p.mesh), p.up, p.scheme)
+        if levels is None:
             return None
-        top = max_level(p.scheme, base, MAX_FACES, limit=8)
-        return top, f"({predict_faces(p.scheme, base, p.level):,} faces)"
+        top, faces = levels
+        return top, f"({faces[p.level]:,} faces)"
 
     def build(self, p: SubdivisionParams) -> SceneGeometry:
         name, stamp = _mesh_key(p.mesh)
-        base = base_mesh(name, stamp, p.up)
+        base = base_mesh(name, stamp, p.up, p.orient)
         faces = predict_faces(p.scheme, base, p.level)
         if faces > MAX_FACES:
             raise GeometryError(f"subdivision.level={p.level}: {p.scheme} would make {faces:,} faces, over the "
                                 f"budget of {MAX_FACES:,}")
-        result = subdivided(name, stamp, p.up, p.scheme, p.level)
+        result = subdivided(name, stamp, p.up, p.orient, p.scheme, p.level)
         tri = result.to_trimesh() if isinstance(result, PolyMesh) else result
-        stats = base_stats(name, stamp, p.up)
+        stats = base_stats(name, stamp, p.up, p.orient)
         nf = result.n_faces
         e = len(result.edges()) if nf <= EDGE_COUNT_FACES else None
+        nv = _used_vertices(result)
         info = {
-            "base V/E/F": f"{stats['V']} / {stats['E']} / {stats['F']}",
-            "base χ, genus": f"{stats['χ']}, {stats['genus']}",
-            "boundary loops": stats["boundary loops"],
-            "extraordinary vertices": stats["extraordinary vertices"],
-            "valences": stats["valences"],
-            f"level {p.level} V/E/F": f"{result.n_vertices} / {e if e is not None else '-'} / {nf}",
-            f"level {p.level} χ": result.n_vertices - e + nf if e is not None else "- (large mesh)",
+            **stats_lines(stats, flipped_faces(name, stamp, p.up) if p.orient else None),
+            f"level {p.level} V/E/F": f"{nv} / {e if e is not None else '-'} / {nf}",
+            f"level {p.level} χ": nv - e + nf if e is not None else "- (large mesh)",
             f"level {p.level + 1} would be": f"{predict_faces(p.scheme, base, p.level + 1):,} faces",
         }
         if p.normals == "file":
@@ -186,5 +243,5 @@ class SubdivisionScene(Scene):
             geometry.lines.append(Lines(_edges(base), "lines", CAGE_COLOR, 1.4))
         if p.edges:
             geometry.lines.append(Lines(_edges(result), "lines", EDGE_COLOR, 1.0))
-        geometry.frame = base.positions
+        geometry.frame = base.positions[_used(base)]  # a file's unused `v` lines are not framed
         return geometry

@@ -14,7 +14,7 @@ from viewer.params import Color, param
 from viewer.scenes.base import Draw, Lines, Scene, SceneGeometry
 
 EXTENT = 2.0  # the tile spans [-1, 1]^2
-PREVIEW_SIZE = 7  # while a slider moves, grids above 129^2 are previewed at 129^2 (see App)
+PREVIEW_SIZE = 7  # while a slider moves, grids above 129^2 are previewed at 129^2 (see Session)
 
 
 @dataclass(frozen=True)
@@ -72,6 +72,7 @@ class TerrainScene(Scene):
         "diamond-square": {"terrain": {"algorithm": "diamond-square"}, "camera": VIEW},
         "square-square": {"terrain": {"algorithm": "square-square"}, "camera": VIEW},
         "facet": {"terrain": {"size": 5, "normals": "facet"}, "camera": VIEW},
+        "no-water": {"terrain": {"water": False}, "camera": VIEW},
         "profile": {"terrain": {"view": "profile", "size": 7}},
     }
 

@@ -1,0 +1,212 @@
+"""The window's session without a window: actions, build requests and previews, errors and
+notes, screenshot naming and what it saves. No GL context, no display."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from datetime import datetime
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from viewer.actions import Action, ActionKind
+from viewer.scenes import SCENES
+from viewer.session import PREVIEW_S, BuildRequest, Session
+from viewer.settings import CameraParams, Settings
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+class Clock:
+    def __init__(self, t: float = 100.0):
+        self.t = t
+
+    def __call__(self) -> float:
+        return self.t
+
+
+def session(scene: str = "sphere", **kwargs) -> Session:
+    return Session(Settings.default(scene), **kwargs)
+
+
+def test_the_session_imports_no_gl_window_or_imgui():
+    code = ("import sys, viewer.session, viewer.view2d, viewer.actions; "
+            "bad = [m for m in ('moderngl', 'glfw', 'imgui_bundle', 'moderngl_window') if m in sys.modules]; "
+            "print(bad); raise SystemExit(1 if bad else 0)")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=REPO)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+def test_a_value_is_validated_and_a_bad_one_changes_nothing():
+    s = session()
+    assert s.set_value("sphere", "latitudes", 7) and s.settings.params.latitudes == 7
+    assert not s.set_value("sphere", "latitudes", 9999)
+    assert s.settings.params.latitudes == 7
+    assert "sphere.latitudes" in s.status.error and "[1, 256]" in s.status.error
+    assert s.set_value("display", "wireframe", True) and s.status.error is None
+    assert not s.set_value("nosuch", "key", 1) and "unknown section" in s.status.error
+
+
+def test_each_scene_keeps_its_own_parameters():
+    s = session()
+    s.set_value("sphere", "latitudes", 5)
+    s.apply(Action(ActionKind.SCENE, value="terrain"))
+    assert s.settings.scene == "terrain" and s.settings.params == SCENES["terrain"].Params()
+    s.set_value("terrain", "seed", 9)
+    s.apply(Action(ActionKind.SCENE, value="sphere"))
+    assert s.settings.params.latitudes == 5
+    s.select_scene("terrain")
+    assert s.settings.params.seed == 9
+    s.select_scene("teacup")
+    assert s.settings.scene == "terrain" and "unknown scene 'teacup'" in s.status.error
+
+
+def test_facet_toggle_goes_back_to_the_smooth_normals_it_left():
+    s = session()
+    s.set_value("sphere", "normals", "vertex")
+    s.apply(Action(ActionKind.TOGGLE_FACET))
+    assert s.settings.params.normals == "facet"
+    s.apply(Action(ActionKind.TOGGLE_FACET))
+    assert s.settings.params.normals == "vertex"
+    s.select_scene("curve")  # no normals choice
+    s.toggle_facet()
+    assert "no facet/vertex normals choice" in s.status.error
+
+
+def test_display_toggles_camera_and_panel():
+    s = session()
+    s.apply(Action(ActionKind.TOGGLE, key="wireframe"))
+    s.apply(Action(ActionKind.TOGGLE, key="normal_vectors"))
+    assert s.settings.display.wireframe and s.settings.display.normal_vectors
+    s.set_camera(CameraParams(azimuth=10.0, distance=3.0))
+    s.apply(Action(ActionKind.RESET_CAMERA))
+    assert s.settings.camera == CameraParams()
+    s.apply(Action(ActionKind.TOGGLE_PANEL))
+    assert s.panel_visible is False
+
+
+def test_every_action_kind_is_applied():
+    s = session("curve")
+    for kind in ActionKind:
+        s.apply(Action(kind, "display", "wireframe", True) if kind is ActionKind.SET else
+                Action(kind, key="wireframe", value="curve"))
+
+
+def test_points_are_added_removed_and_moved_through_the_scene():
+    s = session("curve")
+    n = len(s.settings.params.points)
+    s.apply(Action(ActionKind.ADD_POINT))
+    assert len(s.settings.params.points) == n + 1
+    s.apply(Action(ActionKind.REMOVE_POINT))
+    assert len(s.settings.params.points) == n
+    s.move_handle(1, (0.25, -0.5))
+    assert s.settings.params.points[1] == (0.25, -0.5)
+    s.move_handle(1, (500.0, 0.0))  # outside the declared range: refused, shown
+    assert s.settings.params.points[1] == (0.25, -0.5) and "curve.points" in s.status.error
+    sphere = session()
+    sphere.apply(Action(ActionKind.ADD_POINT))  # the protocol's default: nothing to add
+    assert sphere.settings.params == SCENES["sphere"].Params() and sphere.status.error is None
+
+
+def test_randomize_seed_uses_the_given_generator():
+    a, b = (session("terrain", rng=np.random.default_rng(3)) for _ in range(2))
+    a.apply(Action(ActionKind.RANDOMIZE_SEED))
+    b.apply(Action(ActionKind.RANDOMIZE_SEED))
+    assert a.settings.params.seed == b.settings.params.seed != SCENES["terrain"].Params().seed
+    s = session()
+    s.randomize_seed()
+    assert "unknown key" in s.status.error and "seed" in s.status.error
+
+
+def test_dropped_files():
+    s = session()
+    s.open_files(["/tmp/a.png", "/data/mesh.OBJ", "/data/other.obj"])
+    assert s.settings.scene == "subdivision" and s.settings.params.mesh == "/data/mesh.OBJ"
+    s.open_files(["/tmp/picture.png"])
+    assert "only .obj files" in s.status.error
+
+
+def test_build_requests_preview_while_a_slider_moves_then_the_full_grid():
+    clock = Clock()
+    s = Session(Settings.default("terrain").with_values("terrain", size=9), clock=clock)
+    first = s.build_request()
+    assert first == BuildRequest(s.key) and not first.preview  # the start is not a drag
+    s.built(first)
+    assert s.build_request() is None
+    s.set_value("terrain", "roughness", 0.5)
+    preview = s.build_request()
+    assert preview.preview and preview.key[1].size == 7 and preview.key[1].roughness == 0.5
+    s.built(preview)
+    clock.t += PREVIEW_S / 2
+    assert s.build_request() is None  # the preview is on screen and the values still move
+    assert s.build_request(cached=lambda key: key == s.key) == BuildRequest(s.key)  # built before: no preview
+    clock.t += PREVIEW_S
+    full = s.build_request()
+    assert full == BuildRequest(s.key) and full.key[1].size == 9
+    s.built(full)
+    assert s.build_request() is None
+
+
+def test_scenes_without_a_preview_build_in_full_at_once():
+    clock = Clock()
+    s = session(clock=clock)
+    s.built(s.build_request())
+    s.set_value("sphere", "latitudes", 30)
+    assert s.build_request() == BuildRequest(s.key)
+
+
+def test_a_failed_build_goes_back_to_the_last_good_scene_and_keeps_the_camera():
+    s = session()
+    s.built(s.build_request())
+    good = s.settings.params
+    s.set_value("sphere", "latitudes", 40)
+    s.set_camera(CameraParams(azimuth=12.0))
+    s.build_failed("sphere: this build fails on purpose")
+    assert s.settings.params == good and s.settings.camera.azimuth == 12.0
+    assert s.status.error == "sphere: this build fails on purpose"
+    assert s.build_request() is None  # what is on screen is what the settings say again
+
+
+def test_samples_above_the_context_are_drawn_with_its_maximum_and_a_note():
+    s = Session(Settings.default("sphere").with_values("render", samples=16), max_samples=4)
+    assert s.samples == 4
+    assert "render.samples=16" in s.status.note and "(4)" in s.status.note
+    assert s.screenshot_settings(320, 200).render.samples == 4  # what the JSON records
+    s.set_value("render", "samples", 2)
+    assert s.samples == 2 and s.status.note is None
+    assert Session(Settings.default("sphere")).status.note is None  # no limit known: none
+
+
+def test_screenshot_is_requested_named_and_saved_with_its_settings(tmp_path):
+    s = session(screenshot_dir=tmp_path / "shots")
+    s.set_value("sphere", "latitudes", 6)
+    assert not s.take_screenshot_request()
+    s.apply(Action(ActionKind.SCREENSHOT))
+    assert s.take_screenshot_request() and not s.take_screenshot_request()
+    settings = s.screenshot_settings(120, 80)
+    assert (settings.render.width, settings.render.height) == (120, 80)
+    image = np.full((80, 120, 3), 200, np.uint8)
+    path = s.save_screenshot(image, settings, now=datetime(2024, 5, 6, 7, 8, 9, 123456))
+    assert path == tmp_path / "shots" / "tessera-sphere-20240506-070809-123.png"
+    assert s.status.screenshot == str(path)
+    assert Image.open(path).size == (120, 80)
+    assert Settings.load(path.with_suffix(".json")) == settings
+    assert json.loads(path.with_suffix(".json").read_text())["sphere"]["latitudes"] == 6
+
+
+def test_an_unwritable_screenshot_folder_is_an_error_in_the_panel(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    s = session(screenshot_dir=blocker)
+    assert s.save_screenshot(np.zeros((16, 16, 3), np.uint8), s.screenshot_settings(16, 16)) is None
+    assert "cannot write" in s.status.error and s.status.screenshot is None
+
+
+def test_a_view_too_small_to_save_is_an_error_in_the_panel():
+    s = session()
+    assert s.screenshot_settings(8, 300) is None
+    assert "render.width" in s.status.error

@@ -1,0 +1,29 @@
+"""What the panel and the keys ask for. The session applies actions; the window only maps input
+to them, so a test can send the same actions without a window."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import Enum
+from typing import Any
+
+
+class ActionKind(Enum):
+    SET = "set"  # section.key = value
+    SCENE = "scene"  # value: the scene's name
+    TOGGLE = "toggle"  # key: a bool of the display section
+    TOGGLE_FACET = "toggle_facet"  # facet normals <-> the scene's smooth normals
+    RESET_CAMERA = "reset_camera"
+    SCREENSHOT = "screenshot"  # the window draws it; the session names and saves it
+    RANDOMIZE_SEED = "randomize_seed"
+    ADD_POINT = "add_point"
+    REMOVE_POINT = "remove_point"
+    TOGGLE_PANEL = "toggle_panel"
+
+
+@dataclass(frozen=True)
+class Action:
+    kind: ActionKind
+    section: str = ""
+    key: str = ""
+    value: Any = None
