@@ -20,7 +20,7 @@ import numpy as np
 from ..polymesh import PolyMesh, as_polymesh
 from .components import connected_components, index_dtype, root_labels
 from .edges import EdgeTable, edge_table, face_adjacency, same_direction
-from .rings import CSR, one_rings
+from .rings import CSR, one_rings, valence
 
 
 def fan_labels(face_indices: np.ndarray, nxt: np.ndarray, table: EdgeTable) -> np.ndarray:
@@ -143,7 +143,7 @@ class HalfEdgeMesh:
     # -- adjacency queries ---------------------------------------------------------------
     def valence(self) -> np.ndarray:
         """(V,) number of edges at each vertex (0 for unreferenced vertices)."""
-        return np.bincount(self.edges.ravel(), minlength=self.n_vertices)
+        return valence(self.edges[:, 0], self.edges[:, 1], self.n_vertices)
 
     def vertex_neighbors(self) -> CSR:
         """One-rings in CSR form: neighbors of v are indices[offsets[v]:offsets[v+1]], ascending."""

@@ -51,3 +51,14 @@ def one_rings(edges: np.ndarray, n_vertices: int) -> CSR:
 def vertex_faces(face_indices: np.ndarray, face_of_corner: np.ndarray, n_vertices: int) -> CSR:
     """The faces around every vertex (ascending; a face listed once per corner it has there)."""
     return group_by(np.asarray(face_indices, dtype=np.int64), face_of_corner, n_vertices)
+
+
+def valence(ea: np.ndarray, eb: np.ndarray, n_vertices: int) -> np.ndarray:
+    """(V,) how many of the edges (ea[i], eb[i]) meet at each vertex."""
+    return np.bincount(ea, minlength=n_vertices) + np.bincount(eb, minlength=n_vertices)
+
+
+def neighbour_sum(ea: np.ndarray, eb: np.ndarray, xa: np.ndarray, xb: np.ndarray, n_vertices: int) -> np.ndarray:
+    """(V,) Σ over the edges at each vertex of the value at the edge's other end (xa = x[ea],
+    xb = x[eb], one coordinate): the one-ring sum every averaging mask starts from."""
+    return np.bincount(ea, weights=xb, minlength=n_vertices) + np.bincount(eb, weights=xa, minlength=n_vertices)

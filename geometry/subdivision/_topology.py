@@ -14,13 +14,12 @@ from functools import cached_property
 
 import numpy as np
 
-from ..errors import GeometryError
-from ..connectivity import EdgeTable, edge_table, group_corners, same_direction, tri_next
+from ..connectivity import EdgeTable, corner_prev, edge_table, group_corners, same_direction, tri_next
 from ..connectivity.halfedge import count_fans, fan_labels
+from ..errors import GeometryError
 from ..mesh import TriMesh
 from ..polymesh import PolyMesh, as_polymesh
 from ..validate import integer
-from ..connectivity import corner_prev
 
 MAX_LEVEL = 12
 

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..connectivity.rings import valence
 from ..mesh import TriMesh
 from ._topology import TriTopology, check_level, check_oriented, check_vertex_fans, triangles_of
 
@@ -63,7 +64,7 @@ def butterfly_positions(t: TriTopology, p: np.ndarray, twin: np.ndarray, tension
     del first
     a, b, g = flat[rep], flat[nxt(rep)], twin[rep]
     ea, eb = t.edges[:, 0], t.edges[:, 1]
-    k = np.bincount(ea, minlength=v) + np.bincount(eb, minlength=v)
+    k = valence(ea, eb, v)
     boundary = t.edge_face_count == 1
     on_boundary = np.zeros(v, dtype=bool)
     on_boundary[t.edges[boundary].ravel()] = True

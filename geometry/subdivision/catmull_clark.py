@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..connectivity.rings import neighbour_sum, valence
 from ..polymesh import PolyMesh, as_polymesh
 from ._topology import PolyTopology, check_level
 
@@ -39,9 +40,9 @@ def catmull_clark_positions(t: PolyTopology, p: np.ndarray) -> np.ndarray:
     fi, ce = t.face_indices, t.corner_edge
     ea, eb = t.edges[:, 0], t.edges[:, 1]
     sharp = t.sharp | (t.edge_face_count == 1)
-    n = np.bincount(ea, minlength=v) + np.bincount(eb, minlength=v)  # valence
+    n = valence(ea, eb, v)
     n_faces = np.bincount(fi, minlength=v)
-    n_sharp = np.bincount(ea[sharp], minlength=v) + np.bincount(eb[sharp], minlength=v)
+    n_sharp = valence(ea[sharp], eb[sharp], v)
     crease = n_sharp == 2
     keep = (n_sharp > 2) | (n == 0)
     safe_n = np.where(n > 0, n, 1).astype(np.float64)
@@ -63,11 +64,11 @@ def catmull_clark_positions(t: PolyTopology, p: np.ndarray) -> np.ndarray:
         ep[sharp] = 0.5 * (xa[sharp] + xb[sharp])
         edge_pt[:, d] = ep
         # F = Σ face points / #faces, R = Σ edge midpoints / n = (n P + Σ neighbours) / 2n
-        ring = np.bincount(ea, weights=xb, minlength=v) + np.bincount(eb, weights=xa, minlength=v)
+        ring = neighbour_sum(ea, eb, xa, xb, v)
         mean_f = np.bincount(fi, weights=corner_fp, minlength=v) * inv_faces
         mean_r = (n * x + ring) / (2.0 * safe_n)
         vp = (mean_f + 2.0 * mean_r + (n - 3.0) * x) / safe_n
-        along = np.bincount(sa, weights=x[sb], minlength=v) + np.bincount(sb, weights=x[sa], minlength=v)
+        along = neighbour_sum(sa, sb, x[sa], x[sb], v)
         vp[crease] = 0.75 * x[crease] + 0.125 * along[crease]
         vp[keep] = x[keep]
         vert[:, d] = vp

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..connectivity.rings import neighbour_sum, valence
 from ..mesh import TriMesh
 from ._topology import TriTopology, check_level, triangles_of
 
@@ -50,8 +51,8 @@ def loop_positions(t: TriTopology, p: np.ndarray) -> np.ndarray:
     sa, sb = ea[sharp], eb[sharp]
     side_edge = t.face_edges.reshape(-1)
     opposite = t.opposite().reshape(-1)  # the vertex across each face side
-    k = np.bincount(ea, minlength=v) + np.bincount(eb, minlength=v)
-    n_sharp = np.bincount(sa, minlength=v) + np.bincount(sb, minlength=v)
+    k = valence(ea, eb, v)
+    n_sharp = valence(sa, sb, v)
     beta = loop_beta(k)
     centre = 1.0 - k * beta
     crease, corner = n_sharp == 2, n_sharp > 2
@@ -63,9 +64,9 @@ def loop_positions(t: TriTopology, p: np.ndarray) -> np.ndarray:
         odd = 0.375 * (xa + xb) + 0.125 * np.bincount(side_edge, weights=x[opposite], minlength=e)
         odd[sharp] = 0.5 * (xa[sharp] + xb[sharp])
         out[v:, d] = odd
-        ring = np.bincount(ea, weights=xb, minlength=v) + np.bincount(eb, weights=xa, minlength=v)
+        ring = neighbour_sum(ea, eb, xa, xb, v)
         even = centre * x + beta * ring
-        along = np.bincount(sa, weights=x[sb], minlength=v) + np.bincount(sb, weights=x[sa], minlength=v)
+        along = neighbour_sum(sa, sb, x[sa], x[sb], v)
         even[crease] = 0.75 * x[crease] + 0.125 * along[crease]
         even[corner] = x[corner]
         out[:v, d] = even

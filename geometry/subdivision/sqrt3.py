@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..connectivity.rings import neighbour_sum, valence
 from ..errors import GeometryError
 from ..connectivity import edge_table, tri_next
 from ..mesh import TriMesh
@@ -58,7 +59,7 @@ def sqrt3_step(p: np.ndarray, faces: np.ndarray, trisect_boundary: bool, sides=N
     inner = np.flatnonzero(g >= 0)
     bnd = np.flatnonzero(g < 0)
     ea, eb = edges[:, 0], edges[:, 1]
-    n = np.bincount(ea, minlength=v) + np.bincount(eb, minlength=v)
+    n = valence(ea, eb, v)
     on_boundary = np.zeros(v, dtype=bool)
     on_boundary[edges[bnd].ravel()] = True
     alpha = sqrt3_alpha(n)
@@ -72,13 +73,13 @@ def sqrt3_step(p: np.ndarray, faces: np.ndarray, trisect_boundary: bool, sides=N
         ba, bb = a[bnd], b[bnd]
     for d in range(3):
         x = p[:, d]
-        ring = np.bincount(ea, weights=x[eb], minlength=v) + np.bincount(eb, weights=x[ea], minlength=v)
+        ring = neighbour_sum(ea, eb, x[ea], x[eb], v)
         col = (1.0 - alpha) * x + per_nbr * ring
         col[on_boundary] = x[on_boundary]
         out[v : v + f, d] = x[faces].mean(axis=1)
         if trisect:
             # Σ of each boundary vertex's two boundary neighbours; a's other one is bsum[a] - b
-            bsum = np.bincount(sa, weights=x[sb], minlength=v) + np.bincount(sb, weights=x[sa], minlength=v)
+            bsum = neighbour_sum(sa, sb, x[sa], x[sb], v)
             xa, xb = x[ba], x[bb]
             out[v + f :: 2, d] = ((bsum[ba] - xb) + 16.0 * xa + 10.0 * xb) / 27.0
             out[v + f + 1 :: 2, d] = (10.0 * xa + 16.0 * xb + (bsum[bb] - xa)) / 27.0
