@@ -163,3 +163,11 @@ def test_samples_above_the_context_are_clamped_with_one_note_and_recorded(capsys
     code, _, err = run(capsys, "render", "--settings", str(out_png.with_suffix(".json")), "--out", str(again))
     assert code == 0 and err == ""
     assert np.array_equal(load(out_png), load(again))
+
+
+@pytest.mark.parametrize("argv", [["--scene", "sphere", "render", "shapes"], ["--set", "sphere.latitudes=5", "gallery"],
+                                  ["--settings", "s.json", "render"]])
+def test_window_options_before_a_command_are_refused_not_ignored(argv, capsys):
+    assert main(argv + ["--out", "never.png"] if argv[-1] != "gallery" else argv + ["--out", "never"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "the window's options; put them after it" in err[0]

@@ -19,7 +19,7 @@ def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="tessera", description="Real-time demo of geometric representations (OpenGL).")
     p.add_argument("--backend", help="offscreen GL backend: auto (default), egl or osmesa; also $TESSERA_GL_BACKEND")
     window = p.add_argument_group("the window (no COMMAND)")
-    window.add_argument("--scene", help="scene to open (default: the first, see `tessera scenes`)")
+    window.add_argument("--scene", dest="window_scene", metavar="SCENE", help="scene to open (default: the first, see `tessera scenes`)")
     window.add_argument("--settings", dest="window_settings", metavar="FILE", help="start from a settings JSON")
     window.add_argument("--set", dest="window_set", action="append", default=[], metavar="SECTION.KEY=VALUE",
                         help="override a parameter (repeatable)")
@@ -182,7 +182,7 @@ def cmd_info(args) -> int:
 
 def cmd_default(args) -> int:
     """The main job: the window where there is a display, else the gallery offscreen into out/."""
-    settings = start_settings(args.window_settings, args.scene, next(iter(_scenes())))
+    settings = start_settings(args.window_settings, args.window_scene, next(iter(_scenes())))
     for assignment in args.window_set:
         settings = settings.with_override(assignment)
     size = parse_size(args.window_size)
@@ -211,9 +211,21 @@ def _scenes():
 COMMANDS = {"render": cmd_render, "gallery": cmd_gallery, "scenes": cmd_scenes, "info": cmd_info, None: cmd_default}
 
 
+def _no_window_options(args) -> None:
+    """The window's --scene/--settings/--set before a COMMAND would be ignored by it: say so."""
+    given = [name for name, value in (("--scene", args.window_scene), ("--settings", args.window_settings),
+                                      ("--set", args.window_set)) if value]
+    if args.command in ("render", "gallery") and given:
+        form = "render SCENE --settings FILE --set SECTION.KEY=VALUE" if args.command == "render" \
+            else "gallery --set SECTION.KEY=VALUE"
+        raise TesseraError(f"{', '.join(given)} before {args.command!r}: the window's options; put them after "
+                           f"it (tessera {form})")
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
+        _no_window_options(args)
         return COMMANDS[args.command](args)
     except TesseraError as exc:
         print(f"tessera: error: {exc}", file=sys.stderr)
