@@ -5,9 +5,10 @@ Read: `v x y z [w]` or `v x y z r g b` (per-vertex colours), `vt u [v [w]]`, `vn
 polygons), negative (relative) indices, `l` polylines, and the statements `o`, `g`,
 `usemtl`, `mtllib`, `s` (recorded per face; the .mtl file is never opened, so a missing one
 is no error). Comments start with a `#` at the start of a token, `\\` at the end of a line
-continues it, CRLF line ends are fine. Free-form geometry statements (`vp`, `curv`, `surf`,
-...) and `p` are counted and otherwise ignored. An index must refer to an element defined on
-an earlier line. The format is Wavefront's, Appendix B1 of the Advanced Visualizer manual.
+continues it, CRLF line ends and a UTF-8 byte order mark at the start are fine. Free-form
+geometry statements (`vp`, `curv`, `surf`, ...) and `p` are counted and otherwise ignored. An
+index must refer to an element defined on an earlier line. The format is Wavefront's,
+Appendix B1 of the Advanced Visualizer manual.
 
 Modules: `mesh` (ObjMesh, ObjError), `text` (continuations, comments), `values` (statement
 values and their rules), `assemble` (the ObjMesh from a tier's arrays), `reference` (the

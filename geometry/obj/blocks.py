@@ -16,7 +16,7 @@ import numpy as np
 from .assemble import Attributes, assemble
 from .fast import NotHandled, parse_numbers, resolve
 from .mesh import ObjMesh
-from .text import blank_comments
+from .text import blank_comments, strip_bom
 from .values import ARITY, BadValue, corner, corner_count
 
 _KW_TO_SPACE = bytes.maketrans(b"vtn", b"   ")
@@ -134,6 +134,7 @@ def _cat(parts, dtype) -> np.ndarray:
 
 def parse_blocks(data: bytes, path=None) -> ObjMesh:
     """Tier 1 (see above); raises NotHandled for any other layout or for any error."""
+    data = strip_bom(data)
     if b"\\" in data:
         raise NotHandled  # continuations: tier 2 joins them
     if b"\r" in data:

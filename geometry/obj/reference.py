@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from .assemble import Attributes, assemble
 from .mesh import ObjError, ObjMesh
-from .text import blank_comments, join_continuations
+from .text import blank_comments, join_continuations, strip_bom
 from .values import STATEMENTS, BadValue, coordinates, corner, corner_count, show
 
 
@@ -55,6 +55,7 @@ class _Reader:
 
 def parse_reference(data: bytes, path=None) -> ObjMesh:
     """Read OBJ bytes line by line; ObjError at the first broken line."""
+    data = strip_bom(data)
     text = blank_comments(join_continuations(data))
     reader = _Reader()
     number, offset = 1, 0

@@ -6,13 +6,19 @@ continues on the next line, and a comment runs from a `#` to the end of its line
 error rather than a silently shortened line. Each physical line's final backslash joins it
 to the next; a backslash before it is an ordinary byte. Both functions keep every byte's
 offset, so the reference reader can still count physical lines in their result.
+A UTF-8 byte order mark, which some editors write at the start of a file, is no part of it.
 """
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 
 WS = b" \t\r\x0b\x0c"  # what bytes.split() splits on, less the newline
+BOM = b"\xef\xbb\xbf"
+# A backslash with only blanks after it on its physical line; the group is its newline, if any.
+_CONTINUATION = re.compile(rb"\\[" + re.escape(WS) + rb"]*(\n|\Z)")
 
 
 def byte_class(chars: bytes) -> np.ndarray:
@@ -27,21 +33,24 @@ IS_DELIM = byte_class(WS + b"\n")  # what ends a token
 _LOOP_MAX = 64  # more "#" than this: find comments with array operations instead of a loop
 
 
+def strip_bom(data: bytes) -> bytes:
+    """`data` without a leading UTF-8 byte order mark. Every tier calls it first, so they agree;
+    it holds no newline, so line numbers stay."""
+    return data[len(BOM) :] if data.startswith(BOM) else data
+
+
 def join_continuations(data: bytes) -> bytes:
     """Blank each line-ending backslash (only blanks after it) and its newline, so the next
-    line joins this one. A loop over the backslashes, which are rare (none in exporters' files)."""
+    line joins this one. A loop over the continuations, which are rare (none in exporters'
+    files); the regular expression looks past each backslash only as far as its blanks go, so
+    a line of many backslashes costs its length, not its length times their number."""
     if b"\\" not in data:
         return data
     buf = bytearray(data)
-    at = data.find(b"\\")
-    while at >= 0:
-        end = data.find(b"\n", at + 1)
-        end = len(data) if end < 0 else end
-        if not data[at + 1 : end].strip(WS):
-            buf[at] = 32
-            if end < len(data):
-                buf[end] = 32
-        at = data.find(b"\\", at + 1)
+    for m in _CONTINUATION.finditer(data):
+        buf[m.start()] = 32
+        if m.group(1):
+            buf[m.end() - 1] = 32
     return bytes(buf)
 
 

@@ -10,7 +10,9 @@ common extension that is not in the manual.
 
 A rule that fails raises `BadValue` with the reason a user reads. The reference reader adds
 the file and line (`ObjError`); the fast tiers, which do not count lines, hand such input
-over to it.
+over to it. Hostile input stays cheap and its message short: a statement's field count is
+checked before any of its numbers is parsed, an integer is never given to int() whole (which
+refuses more than 4,300 digits), and a token is quoted by its first 40 characters at most.
 """
 
 from __future__ import annotations
@@ -34,6 +36,8 @@ _ARITY_RULE = {b"v": "'v' needs x y z, x y z w or x y z r g b", b"vt": "'vt' nee
                b"vn": "'vn' needs x y z"}
 MIN_CORNERS = {b"f": 3, b"l": 2}
 _MAX_SMOOTHING = 2**62  # keeps every smoothing group an int64
+_MAX_DIGITS = 19  # an integer with more significant digits is past int64, so past any index
+_SHOWN = 40  # characters of a token an error message quotes
 
 
 class BadValue(Exception):
@@ -44,10 +48,23 @@ class BadValue(Exception):
         self.reason = reason
 
 
+def clip(token: bytes, limit: int = _SHOWN) -> str:
+    """The start of a token as a message shows it: at most `limit` characters, control bytes
+    escaped as repr() writes them, "..." where it was cut."""
+    out, cut = [], len(token) > limit
+    for ch in token[:limit].decode("utf-8", "replace"):
+        piece = repr(ch)[1:-1]
+        if limit < len(piece):
+            cut = True
+            break
+        out.append(piece)
+        limit -= len(piece)
+    return "".join(out) + ("..." if cut else "")
+
+
 def show(token: bytes) -> str:
-    """A token as an error message quotes it (at most 40 bytes)."""
-    text = token[:40].decode("utf-8", "replace")
-    return repr(text + ("..." if len(token) > 40 else ""))
+    """A token as an error message quotes it (see `clip`)."""
+    return f"'{clip(token)}'"
 
 
 def name(tokens) -> str:
@@ -58,6 +75,8 @@ def name(tokens) -> str:
 def coordinates(kw: bytes, tokens) -> list:
     """The numbers of a v / vt / vn line: finite decimals, as many as ARITY allows."""
     k = kw.decode()
+    if len(tokens) not in ARITY[kw]:  # before any number is parsed: a line may hold millions
+        raise BadValue(f"{_ARITY_RULE[kw]}; got {len(tokens)} numbers")
     out = []
     for t in tokens:
         if not _FLOAT_RE.match(t):
@@ -68,8 +87,6 @@ def coordinates(kw: bytes, tokens) -> list:
         if not math.isfinite(x):
             raise BadValue(f"'{k}' coordinate {show(t)} overflows to infinity; coordinates must be finite")
         out.append(x)
-    if len(out) not in ARITY[kw]:
-        raise BadValue(f"{_ARITY_RULE[kw]}; got {len(out)} numbers")
     return out
 
 
@@ -80,20 +97,39 @@ def corner_count(kw: bytes, n: int) -> None:
                        f"line has {n} vertices; an 'l' needs at least 2")
 
 
+def integer(token: bytes) -> int | None:
+    """The value of an INDEX_RE token, or None when it has more than _MAX_DIGITS significant
+    digits. Leading zeros do not count, as in numpy's parser in the fast tiers."""
+    digits = token.lstrip(b"-").lstrip(b"0")
+    if len(digits) > _MAX_DIGITS:
+        return None
+    return -int(digits) if token.startswith(b"-") and digits else int(digits or b"0")
+
+
+def _shown_index(token: bytes, value: int | None) -> str:
+    """An index as a message shows it: its value, or for one too long its first 20 digits."""
+    if value is not None:
+        return str(value)
+    sign, digits = "-" * token.startswith(b"-"), token.lstrip(b"-").lstrip(b"0")
+    cut = f"... ({len(digits)} digits)" if len(digits) > 20 else ""
+    return f"{sign}{digits[:20].decode()}{cut}"
+
+
 def index(token: bytes, what: str, kw: str, count: int) -> int:
     """The 0-based index of a corner field, given `count` elements defined before its line."""
     if not INDEX_RE.match(token):
         raise BadValue(f"bad {what} index {show(token)} in '{kw}': expected a non-zero integer")
-    i = int(token)
+    i = integer(token)
     if i == 0:
         raise BadValue(f"{what} index 0 in '{kw}': OBJ indices start at 1 (or -1 for the last one)")
-    j = i - 1 if i > 0 else count + i
+    j = -1 if i is None else i - 1 if i > 0 else count + i  # None: past int64, out of range
     if not 0 <= j < count:
+        shown = _shown_index(token, i)
         plural = "vertices" if what == "vertex" else what + "s"
         raise BadValue(
-            f"{what} index {i} in '{kw}' is out of range: {count} {plural} are defined before this "
-            f"line (valid: 1..{count} or -1..-{count})" if count else
-            f"{what} index {i} in '{kw}' refers to a {what}, but none is defined before this line"
+            f"{what} index {shown} in '{kw}' is out of range: {count} {plural} are defined before "
+            f"this line (valid: 1..{count} or -1..-{count})" if count else
+            f"{what} index {shown} in '{kw}' refers to a {what}, but none is defined before this line"
         )
     return j
 
@@ -119,8 +155,9 @@ def smoothing(args) -> int:
     a = args[0].lower()
     if a in (b"off", b"on"):
         return int(a == b"on")
-    if INDEX_RE.match(a) and abs(int(a)) < _MAX_SMOOTHING:
-        return int(a)
+    group = integer(a) if INDEX_RE.match(a) else None
+    if group is not None and abs(group) < _MAX_SMOOTHING:
+        return group
     raise BadValue(f"bad smoothing group {show(args[0])}: expected an integer, 'on' or 'off'")
 
 

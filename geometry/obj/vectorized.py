@@ -14,7 +14,7 @@ import numpy as np
 from .assemble import Attributes, assemble
 from .fast import IS_DIGIT, NotHandled, parse_numbers, resolve
 from .mesh import ObjMesh
-from .text import IS_DELIM, IS_WS, WS, blank_comments, byte_class, join_continuations
+from .text import IS_DELIM, IS_WS, WS, blank_comments, byte_class, join_continuations, strip_bom
 from .values import ARITY, MIN_CORNERS, BadValue
 
 _NOT_FLOAT = ~byte_class(b"0123456789.eE+-" + WS + b"\n")
@@ -149,7 +149,7 @@ def _first_token(a: np.ndarray, starts: np.ndarray) -> np.ndarray:
 def parse_vectorized(data: bytes, path=None) -> ObjMesh:
     """Tier 2 (see above); raises NotHandled for any error."""
     # The final newline ends the last line; the two bytes pad look-ahead past it.
-    joined = join_continuations(data) + b"\n\x00\x00"
+    joined = join_continuations(strip_bom(data)) + b"\n\x00\x00"
     nl = np.flatnonzero(np.frombuffer(joined, dtype=np.uint8)[:-2] == 10)
     starts = np.empty(len(nl), dtype=np.int64)
     starts[0] = 0

@@ -322,6 +322,7 @@ def _layout(corner: str) -> bytes:
 
 
 SEEDS += [_layout(c) for c in ("{0}", "{0}/{0}", "{0}//{0}", "{0}/{0}/{0}")]
+SEEDS += [b"\xef\xbb\xbf" + SEEDS[-1]]  # a UTF-8 byte order mark, which every tier skips
 
 
 def _mutate(data: bytes, ops) -> bytes:
@@ -417,8 +418,9 @@ else:
         b"#" * 1_000_000,
         b"v " + b"9" * 200_000 + b" 1 2\n",
         b"\n" * 500_000 + b"f 1 2 3\n",
+        b"v " + b"\\ " * 300_000 + b"\n",  # each backslash once looked for its line's end
     ],
-    ids=["blanks", "slashes", "continuations", "hashes", "long-number", "many-lines"],
+    ids=["blanks", "slashes", "continuations", "hashes", "long-number", "many-lines", "backslashes"],
 )
 def test_pathological_inputs_finish_quickly(data):
     t = time.perf_counter()
