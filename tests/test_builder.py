@@ -62,3 +62,57 @@ def test_a_bug_shows_in_the_panel_and_its_traceback_on_stderr(builder, monkeypat
     assert "Traceback" in err and "in buggy" in err and "KeyError: 'no such key'" in err
     monkeypatch.undo()
     assert build(builder, key(latitudes=7)) is not None  # the builder goes on working
+
+
+def test_closing_does_not_wait_for_a_build_stuck_on_a_file(offscreen, monkeypatch):
+    """A build blocked in a read (a FIFO, a dead network share) must not keep the window from
+    closing: release returns at once and the stuck thread does not hold the process."""
+    import threading
+
+    from viewer import builder as builder_module
+
+    stuck = threading.Event()
+    timer = threading.Timer(3.0, stuck.set)  # so that a failing run ends rather than hangs
+    timer.start()
+    monkeypatch.setattr(builder_module, "_build", lambda key: stuck.wait() and None)
+    b = SceneBuilder(offscreen.ctx)
+    assert b.mesh(key(latitudes=9)) is None and b.pending
+    t0 = time.perf_counter()
+    b.release()
+    waited = time.perf_counter() - t0
+    stuck.set()
+    timer.cancel()
+    assert waited < 1.0
+    assert all(t.daemon for t in threading.enumerate() if t.name.startswith("tessera-build"))
+
+
+def test_a_scene_with_nothing_to_draw_uploads_and_draws_nothing(builder, offscreen, monkeypatch):
+    """Zero vertices, empty draw calls and overlays: no empty GPU buffer, and the view is just
+    the background (moderngl refuses empty buffers: "the buffer cannot be empty")."""
+    import numpy as np
+
+    from viewer.offscreen import RenderTarget
+    from viewer.scenes.base import Draw, Lines, SceneGeometry
+
+    def empty(self, params):
+        return SceneGeometry(np.zeros((0, 3)), np.zeros((0, 3)),
+                             [Draw("triangles", np.zeros(0, int)), Draw("triangle_strip", [])],
+                             lines=[Lines(np.zeros((0, 3)), "lines"), Lines(np.zeros((0, 3)), "points")])
+
+    monkeypatch.setattr(SphereScene, "build", empty)
+    mesh = build(builder, key(latitudes=11))
+    assert mesh.stats["triangles"] == 0 and mesh.stats["vertices"] == 0
+    settings = Settings.default("sphere").with_values("display", wireframe=True, normal_vectors=True)
+    target = RenderTarget(offscreen.ctx, (32, 32), 0)
+    try:
+        target.fbo.use()
+        offscreen.renderer.draw(mesh, settings.display, settings.camera, (0, 0, 32, 32))
+        image = target.read()
+    finally:
+        target.release()
+    assert (image == image[:, :1]).all()  # the vertical background gradient alone
+    # an empty draw call beside a real one is left out; the real one is drawn
+    monkeypatch.setattr(SphereScene, "build", lambda self, p: SceneGeometry(
+        np.eye(3), np.ones((3, 3)), [Draw("triangles", []), Draw("triangles", [0, 1, 2])]))
+    mesh = build(builder, key(latitudes=12))
+    assert len(mesh.ranges) == 1 and mesh.stats["triangles"] == 1

@@ -171,3 +171,156 @@ def test_window_options_before_a_command_are_refused_not_ignored(argv, capsys):
     assert main(argv + ["--out", "never.png"] if argv[-1] != "gallery" else argv + ["--out", "never"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "the window's options; put them after it" in err[0]
+
+
+# -- hardening (issue 10): bad input gets one line, nothing hangs, nothing is half-written ----------
+
+def one_error_line(err: str) -> str:
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("tessera: error:") and "Traceback" not in err, err
+    return lines[0]
+
+
+def files_in(folder: Path) -> list[str]:
+    return sorted(str(p.relative_to(folder)) for p in folder.rglob("*"))
+
+
+@pytest.mark.parametrize("size", ["9" * 4400 + "x10", "10x" + "9" * 30, "٦٤x٦٤", "６４x６４", "64x٦٤", "1e2x64"])
+def test_size_takes_ascii_digits_only(capsys, tmp_path, size):
+    code, _, err = run(capsys, "render", "sphere", "--size", size, "--out", str(tmp_path / "x.png"))
+    assert code == 2
+    line = one_error_line(err)
+    assert "--size" in line and "e.g. 800x600" in line and len(line) < 200
+    assert files_in(tmp_path) == []
+
+
+@pytest.mark.parametrize("ext, fmt", [(".png", "PNG"), (".jpg", "JPEG"), (".JPEG", "JPEG"), (".bmp", "BMP"),
+                                      (".tif", "TIFF"), (".tiff", "TIFF"), (".webp", "WEBP")])
+def test_the_image_is_written_in_the_format_its_extension_names(capsys, tmp_path, ext, fmt):
+    from viewer.images import IMAGE_FORMATS
+
+    if ext.lower() not in IMAGE_FORMATS:
+        pytest.skip(f"this Pillow cannot write {fmt}")
+    out_img = tmp_path / f"a{ext}"
+    code, out, _ = run(capsys, "render", "sphere", "--size", "32x24", "--out", str(out_img))
+    assert code == 0 and out.startswith(str(out_img))
+    with Image.open(out_img) as im:
+        assert im.format == fmt and im.size == (32, 24) and im.mode == "RGB"
+    assert Settings.load(tmp_path / "a.json").render.width == 32
+    assert files_in(tmp_path) == sorted([out_img.name, "a.json"])
+
+
+@pytest.mark.parametrize("name", ["a.json", "a.JSON", "a.gif", "a.txt", "a", "a.png.json", ".png"])
+@pytest.mark.parametrize("no_settings", [False, True])
+def test_an_extension_that_is_no_image_format_is_refused_with_the_valid_ones(capsys, tmp_path, name, no_settings):
+    code, _, err = run(capsys, "render", "sphere", "--size", "32x32", "--out", str(tmp_path / name),
+                       *(["--no-settings"] if no_settings else []))
+    assert code == 2
+    line = one_error_line(err)
+    assert "valid: .png, .jpg, .jpeg, .bmp" in line
+    assert files_in(tmp_path) == []
+
+
+@pytest.mark.parametrize("out", ["g.png", "g.json", "g.JPG"])
+def test_gallery_out_is_a_folder_not_an_image_name(capsys, tmp_path, out):
+    code, _, err = run(capsys, "gallery", "--out", str(tmp_path / out), "--size", "16x16")
+    assert code == 2 and "expected a folder" in one_error_line(err)
+    assert files_in(tmp_path) == []
+
+
+def test_gallery_out_that_is_a_file_is_refused(capsys, tmp_path):
+    (tmp_path / "g").write_text("a file")
+    code, _, err = run(capsys, "gallery", "--out", str(tmp_path / "g"), "--size", "16x16")
+    assert code == 2 and "is a file, not a folder" in one_error_line(err)
+    assert files_in(tmp_path) == ["g"]
+
+
+def test_a_settings_file_that_cannot_be_written_leaves_no_image_and_keeps_the_old_one(capsys, tmp_path):
+    (tmp_path / "a.json").mkdir()
+    (tmp_path / "a.png").write_bytes(b"the old picture")
+    code, _, err = run(capsys, "render", "sphere", "--size", "32x32", "--out", str(tmp_path / "a.png"))
+    assert code == 2 and "a.json: it is a folder" in one_error_line(err)
+    assert (tmp_path / "a.png").read_bytes() == b"the old picture"
+    assert files_in(tmp_path) == ["a.json", "a.png"]
+
+
+def test_outputs_are_renamed_into_place_together_or_not_at_all(tmp_path, monkeypatch):
+    """A rename that fails at the very end (the second of two) undoes the first; temporaries go."""
+    from viewer import images
+    from viewer.errors import TesseraError
+
+    (tmp_path / "a.png").write_bytes(b"old png")
+    (tmp_path / "a.json").write_text("old json")
+    real_replace, calls = os.replace, []
+
+    def replace(src, dst):
+        calls.append((Path(src).name, Path(dst).name))
+        if Path(dst).name == "a.json" and Path(src).name.startswith(".a.json.tmp"):
+            raise OSError(28, "No space left on device")
+        return real_replace(src, dst)
+
+    monkeypatch.setattr(images.os, "replace", replace)
+    with pytest.raises(TesseraError, match="cannot write .*a.json: No space left on device"):
+        images.save_image(np.zeros((16, 16, 3), np.uint8), tmp_path / "a.png", Settings.default("sphere"))
+    assert (tmp_path / "a.png").read_bytes() == b"old png" and (tmp_path / "a.json").read_text() == "old json"
+    assert files_in(tmp_path) == ["a.json", "a.png"]
+    assert any(dst == "a.png" for _, dst in calls)  # the image had been put in place, then taken back
+
+
+def test_a_failed_gallery_leaves_nothing_and_removes_the_folder_it_made(capsys, tmp_path, monkeypatch):
+    from viewer.errors import TesseraError
+    from viewer.offscreen import OffscreenRenderer
+
+    real, count = OffscreenRenderer.render, []
+
+    def render(self, settings):
+        count.append(1)
+        if len(count) == 5:
+            raise TesseraError("preset five cannot be built")
+        return real(self, settings)
+
+    monkeypatch.setattr(OffscreenRenderer, "render", render)
+    out = tmp_path / "new" / "gallery"
+    code, _, err = run(capsys, "gallery", "--out", str(out), "--size", "16x16")
+    assert code == 2 and "preset five" in one_error_line(err)
+    assert files_in(tmp_path) == []
+
+
+def test_missing_folders_are_created_and_the_help_says_so(capsys, tmp_path):
+    out_png = tmp_path / "new" / "deeper" / "x.png"
+    code, _, _ = run(capsys, "render", "sphere", "--size", "16x16", "--out", str(out_png))
+    assert code == 0 and out_png.exists() and out_png.with_suffix(".json").exists()
+    assert main(["render", "--help"]) == 0
+    help_text = " ".join(capsys.readouterr().out.split())
+    assert "missing folders are created" in help_text and ".jpg/.jpeg" in help_text
+
+
+def test_an_output_in_a_file_where_a_folder_should_be_is_refused_before_rendering(capsys, tmp_path):
+    (tmp_path / "f").write_text("a file")
+    code, _, err = run(capsys, "render", "sphere", "--out", str(tmp_path / "f" / "x.png"))
+    assert code == 2 and "is a file, not a folder" in one_error_line(err)
+
+
+@pytest.mark.parametrize("argv", [["render", "--size"], ["render", "sphere", "--bogus"], ["paint"],
+                                  ["render", "sphere", "--set", "sphere.layout=a\nb"]])
+def test_usage_errors_are_one_line_and_returned_not_raised(capsys, tmp_path, argv):
+    code, _, err = run(capsys, *argv, "--out", str(tmp_path / "x.png")) if argv[-1] != "--size" else run(capsys, *argv)
+    assert code == 2
+    one_error_line(err)
+    assert files_in(tmp_path) == []
+
+
+@pytest.mark.parametrize("argv", [["scenes"], ["gallery", "--size", "16x16", "--out", "g"]])
+def test_a_closed_pipe_ends_the_command_quietly(tmp_path, argv):
+    """`tessera scenes | head -1`: the reader is gone before we write; no traceback, SIGPIPE's status,
+    and whatever the command writes to files is written whole."""
+    read_end, write_end = os.pipe()
+    os.close(read_end)
+    try:
+        proc = subprocess.run([sys.executable, "-m", "viewer", *argv], stdout=write_end, stderr=subprocess.PIPE,
+                              text=True, cwd=tmp_path, env={**os.environ, "PYTHONPATH": str(REPO)}, timeout=120)
+    finally:
+        os.close(write_end)
+    assert proc.stderr == "" and proc.returncode == 141
+    if argv[0] == "gallery":
+        assert (tmp_path / "g" / "gallery.png").exists() and (tmp_path / "g" / "sphere-strips.json").exists()

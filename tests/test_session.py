@@ -171,6 +171,20 @@ def test_a_failed_build_goes_back_to_the_last_good_scene_and_keeps_the_camera():
     assert s.build_request() is None  # what is on screen is what the settings say again
 
 
+def test_a_scene_that_fails_from_the_start_is_not_built_again_every_frame():
+    """No good scene to go back to (the window started on a bad file): the error stays and the
+    same build is not asked for again each frame; setting a value again retries (a fixed file)."""
+    s = session("subdivision")
+    request = s.build_request()
+    s.build_failed("subdivision.mesh: no faces in empty.obj")
+    assert s.build_request() is None and "no faces" in s.status.error
+    s.set_value("subdivision", "mesh", s.settings.params.mesh)  # the same value again: try again
+    assert s.build_request() == request
+    s.build_failed("subdivision.mesh: no faces in empty.obj")
+    s.set_value("subdivision", "level", 1)
+    assert s.build_request() == BuildRequest(s.key)
+
+
 def test_samples_above_the_context_are_drawn_with_its_maximum_and_a_note():
     s = Session(Settings.default("sphere").with_values("render", samples=16), max_samples=4)
     assert s.samples == 4
@@ -204,6 +218,16 @@ def test_an_unwritable_screenshot_folder_is_an_error_in_the_panel(tmp_path):
     s = session(screenshot_dir=blocker)
     assert s.save_screenshot(np.zeros((16, 16, 3), np.uint8), s.screenshot_settings(16, 16)) is None
     assert "cannot write" in s.status.error and s.status.screenshot is None
+
+
+def test_a_screenshot_is_its_png_and_settings_or_neither(tmp_path):
+    """The settings file cannot be written (a folder in its place): no PNG is left without it."""
+    s = session(screenshot_dir=tmp_path)
+    now = datetime(2024, 5, 6, 7, 8, 9, 123456)
+    s.screenshot_path(now).with_suffix(".json").mkdir()
+    assert s.save_screenshot(np.zeros((16, 16, 3), np.uint8), s.screenshot_settings(16, 16), now=now) is None
+    assert "cannot write" in s.status.error and s.status.screenshot is None
+    assert [p.name for p in tmp_path.iterdir()] == [s.screenshot_path(now).with_suffix(".json").name]
 
 
 def test_a_view_too_small_to_save_is_an_error_in_the_panel():

@@ -11,7 +11,7 @@ from imagecompare import compare
 
 from geometry.errors import GeometryError
 from viewer.cli import main
-from viewer.scenes.subdivision import MAX_FACES, SubdivisionScene
+from viewer.scenes.subdivision import MAX_FACES, MAX_LEVEL, SubdivisionScene
 from viewer.settings import Settings
 
 BASE = Settings.default("subdivision").params
@@ -84,7 +84,8 @@ def test_file_normals_are_the_obj_vn_per_corner(offscreen):
 
 
 def test_the_level_slider_predicts_once_per_mesh_and_scheme(monkeypatch):
-    """The panel asks for the slider every frame; the face predictions run once per mesh and scheme."""
+    """The build worker predicts the level range once per mesh and scheme; the panel asks for
+    the slider every frame and gets what the last build found."""
     from viewer.scenes import subdivision
 
     calls = []
@@ -93,15 +94,87 @@ def test_the_level_slider_predicts_once_per_mesh_and_scheme(monkeypatch):
         monkeypatch.setattr(subdivision, name, lambda *a, _real=real, _name=name, **k: calls.append(_name) or _real(*a, **k))
     subdivision.level_range.cache_clear()
     p = dataclasses.replace(BASE, mesh="bunny", scheme="loop")
+    SubdivisionScene().build(dataclasses.replace(p, level=0))
+    built = len(calls)
     hints = [SubdivisionScene.slider(dataclasses.replace(p, level=k % 4), "level") for k in range(60)]  # 60 frames
-    first = len(calls)
-    assert calls.count("max_level") == 1 and first <= 12
+    assert len(calls) == built  # the slider predicts nothing itself
+    assert calls.count("max_level") == 1 and built <= 14
     assert hints[1] == (hints[0][0], f"({5002 * 4:,} faces)")
-    SubdivisionScene.slider(dataclasses.replace(p, scheme="sqrt3"), "level")  # another scheme: predicted once more
-    SubdivisionScene.slider(dataclasses.replace(p, scheme="sqrt3", level=3), "level")
-    assert calls.count("max_level") == 2 and len(calls) <= 2 * first
+    sqrt3 = dataclasses.replace(p, scheme="sqrt3")
+    assert SubdivisionScene.slider(sqrt3, "level") is None  # not built with this scheme yet: the declared range
+    SubdivisionScene().build(dataclasses.replace(sqrt3, level=1))
+    SubdivisionScene.slider(dataclasses.replace(sqrt3, level=3), "level")
+    assert calls.count("max_level") == 2
     assert SubdivisionScene.slider(p, "scheme") is None
     assert SubdivisionScene.slider(dataclasses.replace(p, mesh="/nonexistent.obj"), "level") is None
+
+
+def test_the_panel_hooks_read_no_file(monkeypatch, tmp_path):
+    """The panel calls the slider hook on the UI thread every frame: it must not touch the mesh
+    file (a FIFO or a slow network file would freeze the window). The build worker fills it."""
+    import builtins
+    from pathlib import Path
+
+    from viewer.params import specs
+    from viewer.scenes import subdivision
+
+    path = _octahedron_obj(tmp_path)
+    p = dataclasses.replace(BASE, mesh=path, scheme="loop", level=1)
+
+    def no_io(*args, **kwargs):
+        raise AssertionError(f"file I/O from the panel: {args!r}")
+
+    def panel_hints():
+        with monkeypatch.context() as m:
+            for target, name in ((subdivision, "read_obj"), (subdivision, "base_mesh"), (builtins, "open"),
+                                 (Path, "stat"), (Path, "open"), (Path, "exists")):
+                m.setattr(target, name, no_io)
+            return {s.name: SubdivisionScene.slider(p, s.name) for s in specs(type(p))}
+
+    assert panel_hints()["level"] is None  # nothing built yet: the declared range, no hint
+    SubdivisionScene().build(p)  # what the worker does
+    hints = panel_hints()
+    assert hints["level"] == (MAX_LEVEL, "(32 faces)")  # 8 triangles, Loop level 1
+    assert all(hint is None for key, hint in hints.items() if key != "level")
+
+
+def test_a_fifo_as_the_mesh_does_not_block_the_panel(tmp_path):
+    """`mkfifo f.obj`: opening it waits for a writer. The panel's hooks must return at once."""
+    import os
+    import threading
+
+    from viewer.params import specs
+
+    fifo = tmp_path / "f.obj"
+    os.mkfifo(fifo)
+    p = dataclasses.replace(BASE, mesh=str(fifo))
+    hints = {}
+    panel = threading.Thread(target=lambda: hints.update({s.name: SubdivisionScene.slider(p, s.name)
+                                                          for s in specs(type(p))}), daemon=True)
+    panel.start()
+    panel.join(timeout=3.0)
+    blocked = panel.is_alive()
+    if blocked:  # let the thread go: a writer that closes at once gives it an empty file
+        os.close(os.open(fifo, os.O_WRONLY | os.O_NONBLOCK))
+        panel.join(timeout=5.0)
+    assert not blocked, "the slider hook blocked on the FIFO"
+    assert hints["level"] is None
+
+
+def test_a_mesh_without_faces_is_a_clear_error(tmp_path, capsys):
+    """An empty or comment-only OBJ is valid (the reader gives an empty mesh); there is nothing
+    to subdivide or draw, and the build says so instead of the GPU upload failing."""
+    for name, text in (("empty.obj", ""), ("comments.obj", "# nothing here\n\n"), ("points.obj", "v 0 0 0\nv 1 0 0\n")):
+        obj = tmp_path / name
+        obj.write_text(text)
+        for normals in ("vertex", "file"):
+            with pytest.raises(GeometryError, match=f"no faces in .*{name}"):
+                build(mesh=str(obj), level=0, normals=normals)
+        out = tmp_path / "out" / "x.png"
+        code = main(["render", "subdivision", "--set", f"subdivision.mesh={obj}", "--out", str(out)])
+        err = capsys.readouterr().err
+        assert code == 2 and err.count("\n") == 1 and f"no faces in {obj}" in err, err
+        assert not out.parent.exists() or not any(out.parent.iterdir())
 
 
 def _octahedron_obj(tmp_path, flipped=(), extra_vertices=0):

@@ -138,3 +138,44 @@ def test_samples_above_the_context_are_drawn_with_its_maximum_and_a_note(driven)
     assert r["samples_drawn"] == max(n for n in (0, 1, 2, 4, 8, 16) if n <= r["max_samples"])
     assert "render.samples=16" in r["samples_note"] and f"({r['max_samples']})" in r["samples_note"]
     assert r["note_after_reset"] is None
+
+
+def test_a_slow_mesh_file_or_a_fifo_does_not_freeze_the_window(driven):
+    """The UI thread reads no file (the panel's level slider only asks what the build worker
+    found), so frames go on while the worker waits on a file that takes 2 s to read, or on a
+    FIFO (`mkfifo f.obj`: opening it waits for a writer)."""
+    _, r = driven
+    assert r["slow_file_longest_frame_s"] < 0.5 and r["slow_file_frames"] > 5
+    assert r["slow_file_on_screen"].startswith("6 / 12 / 8")  # then it is on screen (an octahedron)
+    assert r["fifo_longest_frame_s"] < 0.5 and r["fifo_frames"] > 5
+    assert r["fifo_error"] and r["mesh_after_fifo"] == "bunny"  # an error, then the last good scene
+
+
+def test_an_obj_without_faces_is_an_error_and_the_last_good_scene_stays(driven):
+    _, r = driven
+    assert "no faces in" in r["empty_obj_error"] and "empty.obj" in r["empty_obj_error"]
+    assert r["mesh_after_empty_obj"] == "bunny"
+    assert r["empty_obj_view_change"] < 0.001
+    assert r["empty_obj_red_pixels"] > 50
+
+
+def test_a_window_starting_on_an_obj_without_faces_says_so(driven):
+    _, r = driven
+    assert "no faces in" in r["start_empty_error"]
+    assert "nothing to take a screenshot of" in r["start_empty_screenshot_error"]
+    assert not r["start_empty_shots"]
+
+
+def test_s_with_a_view_too_small_says_so_and_the_window_stays(driven):
+    _, r = driven
+    assert r["tiny_view"][0] < 16
+    assert "render.width" in r["tiny_screenshot_error"] and "[16," in r["tiny_screenshot_error"]
+    assert r["tiny_screenshot_new_files"] == [] and r["tiny_still_open"]
+
+
+def test_s_before_the_first_build_is_done_says_there_is_nothing_to_save_yet(driven):
+    _, r = driven
+    assert not r["slow_start_mesh"] and r["slow_start_still_building"]
+    assert "nothing to take a screenshot of yet" in r["slow_start_screenshot_error"]
+    png = Path(r["slow_start_screenshot"])  # once the scene is on screen, S saves it
+    assert png.exists() and png.with_suffix(".json").exists()

@@ -7,9 +7,15 @@ Writes OUTDIR/results.json and the framebuffers it read as PNGs.
 
 from __future__ import annotations
 
+import ctypes
+import ctypes.util
+import errno
 import json
+import os
 import subprocess
 import sys
+import threading
+import time
 from pathlib import Path
 
 import glfw
@@ -20,6 +26,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from geometry.errors import GeometryError  # noqa: E402
 from viewer.app import App, open_window  # noqa: E402
+from viewer.scenes import subdivision  # noqa: E402
 from viewer.scenes.sphere import SphereScene  # noqa: E402
 from viewer.settings import Settings  # noqa: E402
 
@@ -65,6 +72,12 @@ def changed_fraction(a: np.ndarray, b: np.ndarray) -> float:
     return float((np.abs(a.astype(int) - b.astype(int)).max(axis=-1) > 16).mean())
 
 
+def red_pixels(app: App, image: np.ndarray) -> int:
+    """Pixels of the panel in the error color (an error shown in red)."""
+    panel = image[:, : app.view_viewport()[0]].astype(int)
+    return int(((panel[..., 0] > 200) & (panel[..., 1] < 100) & (panel[..., 2] < 100)).sum())
+
+
 def click(app: App, key: str) -> None:
     """Move the real pointer to the middle-left of a widget (its imgui item rectangle) and click."""
     (x0, y0), (x1, y1) = app.panel.item_rects[key]
@@ -76,6 +89,49 @@ def click(app: App, key: str) -> None:
     xdo("mouseup", "1")
     frames(app, 4)
 
+
+def until(app: App, done, limit: int = 3000) -> None:
+    """Frames until done() holds."""
+    for _ in range(limit):
+        if done():
+            return
+        frames(app, 1)
+    raise RuntimeError("the window never got there")
+
+
+def wait_for_build(app: App) -> None:
+    """Frames until no build is pending and the settings' scene is on screen (or has failed)."""
+    until(app, lambda: not app.builder.pending and app.session.build_request(app.builder.cached) is None)
+
+
+def timed_frames(app: App, seconds: float) -> list[float]:
+    """Frames for `seconds`; how long each took."""
+    times, end = [], time.perf_counter() + seconds
+    while time.perf_counter() < end:
+        t1 = time.perf_counter()
+        frames(app, 1)
+        times.append(time.perf_counter() - t1)
+    return times
+
+
+def unblock(fifo: Path, after_s: float, for_s: float) -> None:
+    """From `after_s` on, for `for_s`, whoever waits on the FIFO (the worker; the UI thread too
+    before the fix) gets an empty file: a writer that opens and closes at once (ENXIO: nobody
+    is reading)."""
+    time.sleep(after_s)
+    deadline = time.monotonic() + for_s
+    while time.monotonic() < deadline:
+        try:
+            os.close(os.open(fifo, os.O_WRONLY | os.O_NONBLOCK))
+        except OSError as exc:
+            if exc.errno != errno.ENXIO:
+                raise
+        time.sleep(0.05)
+
+
+# The X server resets when its last client leaves, and a window opened during the reset fails
+# ("X11: Failed to open display"): this connection stays open while windows come and go.
+X_CONNECTION = ctypes.CDLL(ctypes.util.find_library("X11") or "libX11.so.6").XOpenDisplay(None)
 
 window = open_window((960, 640), vsync=False)
 app = App(window, Settings.default("sphere").with_values("sphere", latitudes=6, longitudes=10), OUT / "shots")
@@ -158,8 +214,7 @@ failed = grab(app, "failed-build")
 results["build_error"] = app.session.status.error
 results["latitudes_after_failed_build"] = app.session.settings.params.latitudes
 results["failed_build_view_change"] = changed_fraction(view_of(app, good), view_of(app, failed))
-panel = failed[:, : app.view_viewport()[0]].astype(int)
-results["red_error_pixels"] = int(((panel[..., 0] > 200) & (panel[..., 1] < 100) & (panel[..., 2] < 100)).sum())
+results["red_error_pixels"] = red_pixels(app, failed)
 
 # 6b. more MSAA samples than the context has: drawn with its maximum, and a note in the panel
 results["max_samples"] = app.ctx.max_samples
@@ -202,8 +257,6 @@ frames(app, 2)
 app.session.set_value("terrain", "size", 9)
 frames(app, 1)
 results["terrain_grid_while_moving"] = app.mesh.stats["grid"]
-import time  # noqa: E402
-
 time.sleep(0.4)
 for _ in range(500):  # the full build may finish on the worker thread a few frames later
     frames(app, 1)
@@ -244,9 +297,109 @@ results["slow_build_done"] = done
 results["slow_build_frames"] = len(frame_times)
 results["slow_build_longest_frame_s"] = max(frame_times[:-1] or [0.0])  # the last one uploads
 
-# 11. Esc quits
+# 11. the mesh file is slow to read (a network share) or a FIFO (`mkfifo f.obj`, opening it waits
+# for a writer): the UI thread reads no file (the panel's level slider only asks what the build
+# worker found), so frames keep coming while the worker waits
+app.session.set_value("subdivision", "level", 1)  # a light scene to draw meanwhile
+until(app, lambda: "level 1 V/E/F" in app.mesh.stats)
+read_obj = subdivision.read_obj
+slow_obj = OUT / "slow.obj"
+slow_obj.write_text("v 1 0 0\nv -1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nv 0 0 -1\n"  # an octahedron
+                    "f 1 3 5\nf 3 2 5\nf 2 4 5\nf 4 1 5\nf 3 1 6\nf 2 3 6\nf 4 2 6\nf 1 4 6\n")
+
+
+def slow_read_obj(path, *args, **kwargs):
+    if Path(path).name == "slow.obj":
+        time.sleep(2.0)  # a file on a slow network share
+    return read_obj(path, *args, **kwargs)
+
+
+subdivision.read_obj = slow_read_obj
+app.session.set_value("subdivision", "mesh", str(slow_obj))
+frame_times = timed_frames(app, 1.0)
+wait_for_build(app)
+subdivision.read_obj = read_obj
+results["slow_file_frames"] = len(frame_times)
+results["slow_file_longest_frame_s"] = max(frame_times)
+results["slow_file_on_screen"] = app.mesh.stats.get("base V/E/F")
+app.session.set_value("subdivision", "mesh", "bunny")
+wait_for_build(app)
+
+fifo = OUT / "fifo.obj"
+os.mkfifo(fifo)
+writer = threading.Thread(target=unblock, args=(fifo, 2.0, 2.0), daemon=True)
+writer.start()
+app.session.set_value("subdivision", "mesh", str(fifo))
+frame_times = timed_frames(app, 1.5)
+results["fifo_frames"] = len(frame_times)
+results["fifo_longest_frame_s"] = max(frame_times)
+writer.join()  # by then the worker has an empty file, if it was not refused at once
+wait_for_build(app)
+results["fifo_error"] = app.session.status.error
+results["mesh_after_fifo"] = app.session.settings.params.mesh
+
+# 12. an OBJ without faces: "no faces in FILE" in red, the last good scene stays
+empty = OUT / "empty.obj"
+empty.write_text("# a comment, and no faces\n")
+good = grab(app, "before-empty-obj")
+app.session.set_value("subdivision", "mesh", str(empty))
+wait_for_build(app)
+failed = grab(app, "empty-obj")
+results["empty_obj_error"] = app.session.status.error
+results["mesh_after_empty_obj"] = app.session.settings.params.mesh
+results["empty_obj_view_change"] = changed_fraction(view_of(app, good), view_of(app, failed))
+results["empty_obj_red_pixels"] = red_pixels(app, failed)
+
+# 13. S with a 3D view too small for render.width (the panel takes all of a 200 px window)
+shots = OUT / "shots"
+shots_before = sorted(shots.iterdir())
+xdo("windowsize", "--sync", wid, "200", "200")
+frames(app, 6)
+results["tiny_view"] = list(app.view_viewport()[2:])
+xdo("windowfocus", "--sync", wid)
+frames(app, 2)
+xdo("key", "s")
+frames(app, 6)
+results["tiny_screenshot_error"] = app.session.status.error
+results["tiny_screenshot_new_files"] = [p.name for p in sorted(shots.iterdir()) if p not in shots_before]
+results["tiny_still_open"] = not window.is_closing
+
+# 14. Esc quits
 xdo("key", "Escape")
 frames(app, 3)
 results["closing_after_esc"] = bool(window.is_closing)
+app.release()
+
+# 15. a window that starts on an OBJ without faces: the error in the panel, nothing drawn, and S
+# says there is nothing to save
+window = open_window((640, 480), vsync=False)
+app = App(window, Settings.default("subdivision").with_values("subdivision", mesh=str(empty)), OUT / "shots-empty")
+wid = str(glfw.get_x11_window(window._window))
+frames(app, 4)
+results["start_empty_error"] = app.session.status.error
+xdo("windowfocus", "--sync", wid)
+frames(app, 2)
+xdo("key", "s")
+frames(app, 4)
+results["start_empty_screenshot_error"] = app.session.status.error
+results["start_empty_shots"] = (OUT / "shots-empty").exists()
+app.release()
+
+# 16. S before the first, slow build is done (spot, Loop level 4: 1.5M triangles): nothing to save
+# yet; once it is on screen S saves it
+window = open_window((640, 480), vsync=False)
+slow = Settings.default("subdivision").with_values("subdivision", mesh="spot", scheme="loop", level=4, cage=False)
+app = App(window, slow, OUT / "shots-slow")
+wid = str(glfw.get_x11_window(window._window))
+results["slow_start_mesh"] = app.mesh is not None
+xdo("windowfocus", "--sync", wid)
+xdo("key", "s")
+frames(app, 4)
+results["slow_start_screenshot_error"] = app.session.status.error
+results["slow_start_still_building"] = app.builder.pending
+until(app, lambda: app.mesh is not None)
+xdo("key", "s")
+frames(app, 4)
+results["slow_start_screenshot"] = app.session.status.screenshot
 app.release()
 (OUT / "results.json").write_text(json.dumps(results, indent=2))

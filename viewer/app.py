@@ -150,8 +150,9 @@ class App:
 
     def screenshot(self) -> Path | None:
         """The 3D view at its on-screen size as PNG, with the settings JSON that reproduces it."""
-        if self.mesh is None:
-            self.session.status.error = "nothing to take a screenshot of yet (the scene is still building)"
+        if self.mesh is None:  # the first build is still running, or failed
+            why = "the scene is still building" if self.builder.pending else "no scene is on screen"
+            self.session.status.error = f"nothing to take a screenshot of yet ({why})"
             return None
         _, _, width, height = self.view_viewport()
         settings = self.session.screenshot_settings(width, height)

@@ -4,15 +4,20 @@ Scene geometry is pure numpy, and numpy lets go of the GIL in its big loops, so 
 a worker thread while frames keep coming; the GPU upload (GpuMesh) stays on the GL thread. A
 frame waits SYNC_BUILD_S for a build, so quick ones show at once and a slow one (a high
 subdivision level) finishes in the background with its elapsed time in `status`.
+
+Each build runs on its own daemon thread, not a pool's: a build stuck in a read that never ends
+(a FIFO, a dead network share) must not keep the window from closing, and a pool's workers are
+joined when the interpreter exits.
 """
 
 from __future__ import annotations
 
 import sys
+import threading
 import time
 import traceback
 from collections import OrderedDict
-from concurrent.futures import Future, ThreadPoolExecutor
+from concurrent.futures import Future
 from concurrent.futures import TimeoutError as FutureTimeout
 from dataclasses import dataclass
 
@@ -42,11 +47,26 @@ def _build(key: tuple):
     return get_scene(key[0])().build(key[1])
 
 
+def _submit(key: tuple) -> Future:
+    """_build(key) on a daemon thread of its own; its result or exception in the future."""
+    future: Future = Future()
+
+    def work():
+        if not future.set_running_or_notify_cancel():
+            return
+        try:
+            future.set_result(_build(key))
+        except BaseException as exc:  # handed to the GL thread, which reports it
+            future.set_exception(exc)
+
+    threading.Thread(target=work, name="tessera-build", daemon=True).start()
+    return future
+
+
 class SceneBuilder:
     def __init__(self, ctx: moderngl.Context):
         self.ctx = ctx
         self._meshes: OrderedDict[tuple, GpuMesh] = OrderedDict()
-        self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="tessera-build")
         self._job: _Job | None = None
         self.status: str | None = None  # "building <scene> ... 1.2 s" while a build is pending
 
@@ -68,7 +88,7 @@ class SceneBuilder:
         if job is None or job.key != key:
             if job is not None and not job.future.done():
                 return None  # one build at a time: this one starts when that one is done
-            job = self._job = _Job(key, self._pool.submit(_build, key), time.perf_counter())
+            job = self._job = _Job(key, _submit(key), time.perf_counter())
         try:
             geometry = job.future.result(timeout=SYNC_BUILD_S)
         except FutureTimeout:
@@ -94,7 +114,9 @@ class SceneBuilder:
         self._job, self.status = None, None
 
     def release(self) -> None:
-        self._pool.shutdown(wait=True, cancel_futures=True)
+        """The GPU meshes; a build still running is left to finish (or not) on its own thread:
+        it touches no GL and its result is dropped."""
+        self._job = None
         for mesh in self._meshes.values():
             mesh.release()
         self._meshes.clear()

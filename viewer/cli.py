@@ -10,13 +10,23 @@ import time
 from pathlib import Path
 
 from viewer.errors import SettingsError, TesseraError
+from viewer.params import shown
 from viewer.settings import SHARED, Settings
 
-_SIZE = re.compile(r"^\s*(\d+)\s*[xX×]\s*(\d+)\s*$")
+# ASCII digits only (\d would take "٦٤"); a number longer than this is refused before int() sees it
+_SIZE = re.compile(r"^\s*([0-9]+)\s*[xX×]\s*([0-9]+)\s*$", re.ASCII)
+_SIZE_DIGITS = 5
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse whose usage errors are one line like every other error, not usage text and SystemExit."""
+
+    def error(self, message: str):
+        raise TesseraError(f"{message} (see `{self.prog} --help`)")
 
 
 def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="tessera", description="Real-time demo of geometric representations (OpenGL).")
+    p = _Parser(prog="tessera", description="Real-time demo of geometric representations (OpenGL).")
     p.add_argument("--backend", help="offscreen GL backend: auto (default), egl or osmesa; also $TESSERA_GL_BACKEND")
     window = p.add_argument_group("the window (no COMMAND)")
     window.add_argument("--scene", dest="window_scene", metavar="SCENE", help="scene to open (default: the first, see `tessera scenes`)")
@@ -33,12 +43,16 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("scene", nargs="?", help="scene name (see `tessera scenes`); optional with --settings")
     r.add_argument("--settings", metavar="FILE", help="JSON settings file (e.g. the one a screenshot writes)")
     _common_render_args(r)
-    r.add_argument("--out", metavar="PNG", help="output path (default: SCENE.png)")
+    r.add_argument("--out", metavar="IMAGE",
+                   help="output image (default: SCENE.png); its extension picks the format: .png, .jpg/.jpeg, .bmp, "
+                        ".tif/.tiff, .webp; missing folders are created. The image and its settings JSON are "
+                        "written together at the end, or (on an error) neither")
     r.add_argument("--no-settings", action="store_true",
-                   help="do not write the settings JSON beside the PNG (written by default, so every image can be reproduced)")
+                   help="do not write the settings JSON beside the image (written by default, so every image can be reproduced)")
 
     g = sub.add_parser("gallery", help="render every scene's presets and a contact sheet")
-    g.add_argument("--out", default="out", metavar="DIR", help="output folder (default: out/)")
+    g.add_argument("--out", default="out", metavar="DIR",
+                   help="output folder (default: out/), created if missing; every file is written at the end, or none")
     _common_render_args(g, default_size="400x400")
 
     sub.add_parser("info", help="what each GL backend gives: works?, renderer, GL version, samples, tessellation")
@@ -53,10 +67,14 @@ def _common_render_args(p: argparse.ArgumentParser, default_size: str | None = N
     p.add_argument("--backend", dest="sub_backend", help=argparse.SUPPRESS)
 
 
-def parse_size(text: str) -> tuple[int, int]:
+def parse_size(text: str, option: str = "--size") -> tuple[int, int]:
+    """WIDTHxHEIGHT in ASCII digits; the range is the caller's to check (render.width/height)."""
     m = _SIZE.match(text)
     if not m:
-        raise SettingsError(f"--size {text!r}: expected WIDTHxHEIGHT, e.g. 800x600")
+        raise SettingsError(f"{option} {shown(text)}: expected WIDTHxHEIGHT in ASCII digits, e.g. 800x600")
+    if max(len(m.group(1)), len(m.group(2))) > _SIZE_DIGITS:
+        raise SettingsError(f"{option} {shown(text)}: a number that long is no image size; "
+                            "width and height are at most 8192, e.g. 800x600")
     return int(m.group(1)), int(m.group(2))
 
 
@@ -91,14 +109,12 @@ def settings_from_args(args) -> Settings:
     return _apply_render_args(start_settings(args.settings, args.scene), args)
 
 
-def _check_writable(path: Path) -> None:
-    parent = path.parent
-    while not parent.exists() and parent != parent.parent:
-        parent = parent.parent
-    if path.is_dir():
-        raise TesseraError(f"cannot write {path}: it is a folder")
-    if not os.access(parent, os.W_OK):
-        raise TesseraError(f"cannot write {path}: {parent} is not writable")
+def _given_out(args) -> str | None:
+    """--out as given; an empty one (`--out "$UNSET"`) is refused rather than read as the default."""
+    if args.out == "":
+        raise TesseraError(f"--out is empty; give {'a folder' if args.command == 'gallery' else 'an image path'}, "
+                           f"e.g. --out {'out/' if args.command == 'gallery' else 'sphere.png'}")
+    return args.out
 
 
 def _backend(args) -> str | None:
@@ -106,12 +122,15 @@ def _backend(args) -> str | None:
 
 
 def cmd_render(args) -> int:
-    from viewer.images import save_png
+    from viewer.images import check_output, image_format, save_image, settings_path
     from viewer.offscreen import OffscreenRenderer
 
     settings = settings_from_args(args)
-    out = Path(args.out or f"{settings.scene}.png")
-    _check_writable(out)
+    out = Path(_given_out(args) or f"{settings.scene}.png")
+    image_format(out)  # refused before the render, not after it
+    check_output(out)
+    if not args.no_settings:
+        check_output(settings_path(out))
     renderer = OffscreenRenderer(_backend(args))
     try:
         settings = renderer.fit_and_note(settings)  # so the JSON written below records what was drawn
@@ -120,9 +139,7 @@ def cmd_render(args) -> int:
         ms = (time.perf_counter() - t0) * 1e3
     finally:
         renderer.release()
-    save_png(image, out)
-    if not args.no_settings:
-        settings.save(out.with_suffix(".json"))
+    save_image(image, out, None if args.no_settings else settings)
     summary = ", ".join(f"{k} {v}" for k, v in stats.items())
     print(f"{out}: {settings.render.width}x{settings.render.height} {settings.scene} ({renderer.backend}, {ms:.0f} ms): {summary}")
     return 0
@@ -131,7 +148,7 @@ def cmd_render(args) -> int:
 def cmd_gallery(args) -> int:
     from viewer.gallery import render_gallery
 
-    render_gallery(Path(args.out), lambda s: _apply_render_args(s, args), _backend(args))
+    render_gallery(Path(_given_out(args)), lambda s: _apply_render_args(s, args), _backend(args))
     return 0
 
 
@@ -185,7 +202,7 @@ def cmd_default(args) -> int:
     settings = start_settings(args.window_settings, args.window_scene, next(iter(_scenes())))
     for assignment in args.window_set:
         settings = settings.with_override(assignment)
-    size = parse_size(args.window_size)
+    size = parse_size(args.window_size, "--window-size")
 
     if os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"):
         from viewer.app import WindowUnavailable, run_window
@@ -223,15 +240,39 @@ def _no_window_options(args) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = _parser().parse_args(argv)
+    """Run one command; its exit code: 0, 2 for bad input (one line on stderr), 130 on Ctrl-C,
+    141 when whoever reads stdout stops reading (`tessera scenes | head`), quietly as other tools do."""
     try:
+        try:
+            args = _parser().parse_args(argv)
+        except SystemExit as exc:  # --help
+            return exc.code if isinstance(exc.code, int) else 0
         _no_window_options(args)
-        return COMMANDS[args.command](args)
+        code = COMMANDS[args.command](args)
+        sys.stdout.flush()  # a closed pipe shows here, not as a traceback at interpreter exit
+        return code
     except TesseraError as exc:
-        print(f"tessera: error: {exc}", file=sys.stderr)
+        print(f"tessera: error: {_one_line(str(exc))}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         return 130
+    except BrokenPipeError:
+        _silence_stdout()
+        return 141
+
+
+def _one_line(message: str) -> str:
+    """Control characters (a newline inside a value) escaped, so an error stays one line."""
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in message)
+
+
+def _silence_stdout() -> None:
+    """Point stdout at /dev/null so the interpreter's final flush does not fail again."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):  # not a real file (tests capture it)
+        pass
 
 
 if __name__ == "__main__":

@@ -51,7 +51,8 @@ class _Vaos:
 
 class GpuMesh:
     """A scene's geometry on the GPU: mesh VBO/IBO with one range per draw call, GPU patches,
-    GPU curves and overlay lines."""
+    GPU curves and overlay lines. Empty parts (no vertices, a draw call or overlay with nothing
+    in it) get no buffer and no draw call: moderngl refuses empty buffers, and they draw nothing."""
 
     def __init__(self, ctx: moderngl.Context, geometry: SceneGeometry):
         self.ctx = ctx
@@ -63,22 +64,26 @@ class GpuMesh:
         for k, column in enumerate(columns):
             interleaved[:, 3 * k : 3 * k + 3] = np.asarray(column).reshape(-1, 3)
         self.vbo = ctx.buffer(interleaved) if len(positions) else None
-        indices = [d.indices for d in geometry.draws]
+        draws = [d for d in geometry.draws if len(d.indices)] if self.vbo is not None else []
+        indices = [d.indices for d in draws]
         self.ibo = ctx.buffer(np.concatenate(indices).astype(np.uint32)) if indices else None
         starts = np.cumsum([0] + [len(i) for i in indices])
-        self.ranges = [DrawRange(GL_MODES[d.mode], int(s), len(d.indices)) for d, s in zip(geometry.draws, starts)]
+        self.ranges = [DrawRange(GL_MODES[d.mode], int(s), len(d.indices)) for d, s in zip(draws, starts)]
         self.center, self.radius = geometry.bounding_sphere()
         self.half_extent = geometry.half_extent()
         self.flat = geometry.flat
         self.view_2d = geometry.view_2d
-        self.per_triangle_ids = all(d.mode == "triangles" for d in geometry.draws)
+        self.per_triangle_ids = all(d.mode == "triangles" for d in draws)
 
         self.patches = geometry.patches
         self.patch_vbo = None
+        if self.patches is not None and len(self.patches.control) == 0:
+            self.patches = None
         if self.patches is not None:
             control = np.asarray(self.patches.control, dtype=np.float32).reshape(-1, 3)
             self.patch_vbo = ctx.buffer(control.tobytes())
-        self.lines = [(line, ctx.buffer(line.positions.astype(np.float32).tobytes())) for line in geometry.lines]
+        self.lines = [(line, ctx.buffer(line.positions.astype(np.float32).tobytes()))
+                      for line in geometry.lines if len(line.positions)]
         self.curves = [(curve, self._curve_block(curve)) for curve in geometry.curves]
 
         self.stats = {

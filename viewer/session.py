@@ -20,7 +20,7 @@ import numpy as np
 
 from viewer.actions import Action, ActionKind
 from viewer.errors import TesseraError
-from viewer.images import save_png
+from viewer.images import save_image
 from viewer.params import spec_of, specs
 from viewer.scenes import SCENES, get_scene
 from viewer.settings import CameraParams, Settings, fit_samples
@@ -74,6 +74,7 @@ class Session:
         self._changed_at = -math.inf  # when scene parameters last changed
         self._shown: tuple | None = None  # (scene, params) of the mesh on screen (maybe a preview)
         self._good: tuple | None = None  # (scene, params) of the last full build that succeeded
+        self._failed: tuple | None = None  # (scene, params) whose build failed: not asked for again
         self._previous_smooth: dict[str, str] = {}
 
     @property
@@ -141,6 +142,7 @@ class Session:
             return
         self.scene_params[self.settings.scene] = self.settings.params
         self.settings = dataclasses.replace(self.settings, scene=name, params=self.scene_params[name])
+        self._failed = None
         self.status.error = None
 
     def toggle(self, key: str) -> None:
@@ -208,6 +210,7 @@ class Session:
     def _scene_changed(self) -> None:
         self.scene_params[self.settings.scene] = self.settings.params
         self._changed_at = self._clock()
+        self._failed = None  # a value set again (the same file, fixed meanwhile) is tried again
 
     # -- builds --------------------------------------------------------------------------
 
@@ -216,7 +219,7 @@ class Session:
         While they keep changing (a slider being dragged) a scene may offer a cheaper preview;
         the full build follows once they have rested for PREVIEW_S, or at once if `cached`."""
         key = self.key
-        if key == self._shown:
+        if key == self._shown or key == self._failed:
             return None
         if self._clock() - self._changed_at < PREVIEW_S and not cached(key):
             preview = (key[0], SCENES[key[0]].preview(key[1]))
@@ -231,8 +234,11 @@ class Session:
             self._good = request.key
 
     def build_failed(self, message: str) -> None:
-        """Show why, and go back to the scene on screen, keeping display and camera."""
+        """Show why, and go back to the scene on screen, keeping display and camera. With none to
+        go back to (the first build failed) the error stays and that build is not asked for again
+        until a scene parameter is set."""
         self.status.error = message
+        self._failed = self.key
         if self._good is not None:
             scene, params = self._good
             self.settings = dataclasses.replace(self.settings, scene=scene, params=params)
@@ -259,10 +265,10 @@ class Session:
         return self.screenshot_dir / f"tessera-{self.settings.scene}-{stamp}.png"
 
     def save_screenshot(self, image: np.ndarray, settings: Settings, now: datetime | None = None) -> Path | None:
-        """The PNG and, beside it, the settings JSON that reproduces it; errors go to the panel."""
+        """The PNG and, beside it, the settings JSON that reproduces it, both or neither; errors go
+        to the panel."""
         try:
-            path = save_png(image, self.screenshot_path(now))
-            settings.save(path.with_suffix(".json"))
+            path = save_image(image, self.screenshot_path(now), settings)
         except TesseraError as exc:
             self.status.error = str(exc)
             return None

@@ -8,14 +8,17 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import os
+import stat
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 from viewer.errors import SettingsError
-from viewer.params import Color, from_dict, param, spec_of, to_dict
+from viewer.params import Color, from_dict, param, shown, spec_of, specs, to_dict
 
 FORMAT_VERSION = 1
+MAX_SETTINGS_BYTES = 1 << 20  # a settings file is a few kB; more is not one (and /dev/zero never ends)
 
 
 @dataclass(frozen=True)
@@ -66,18 +69,15 @@ class Settings:
 
     @classmethod
     def default(cls, scene: str) -> "Settings":
-        from viewer.scenes import get_scene
-
-        return cls(scene=scene, params=get_scene(scene).Params())
+        return cls(scene=scene, params=_scene(scene).Params())
 
     @classmethod
     def preset(cls, scene: str, preset: str) -> "Settings":
         """The defaults with one of the scene's presets applied (the gallery's and golden cases')."""
-        from viewer.scenes import get_scene
-
-        presets = get_scene(scene).presets
+        presets = _scene(scene).presets
         if preset not in presets:
-            raise SettingsError(f"scene {scene!r} has no preset {preset!r}; valid presets: {', '.join(presets)}")
+            raise SettingsError(f"scene {shown(scene)} has no preset {shown(preset)}; "
+                                f"valid presets: {', '.join(presets)}")
         settings = cls.default(scene)
         for section, values in presets[preset].items():
             settings = settings.with_values(section, **values)
@@ -89,7 +89,7 @@ class Settings:
         if name in SHARED:
             return getattr(self, name)
         valid = ", ".join((self.scene, *SHARED))
-        raise SettingsError(f"unknown section {name!r} for scene {self.scene!r}; valid sections: {valid}")
+        raise SettingsError(f"unknown section {shown(name)} for scene {self.scene!r}; valid sections: {valid}")
 
     def with_values(self, section: str, **values) -> "Settings":
         """A copy with some keys of one section replaced (values validated)."""
@@ -102,43 +102,54 @@ class Settings:
     def with_override(self, assignment: str) -> "Settings":
         """Apply one `section.key=value` assignment from the command line."""
         if "=" not in assignment or "." not in assignment.split("=", 1)[0]:
-            raise SettingsError(f"--set {assignment!r}: expected section.key=value, e.g. {self.scene}.{_first_key(self)}=...")
+            raise SettingsError(f"--set {shown(assignment)}: expected section.key=value, "
+                                f"e.g. {self.scene}.{_first_key(self)}=...")
         lhs, text = assignment.split("=", 1)
         section, key = lhs.strip().split(".", 1)
         current = self.section(section)
         value = spec_of(type(current), key, section).parse(text, f"{section}.{key}")
         return self.with_values(section, **{key: value})
 
-    def to_json_dict(self) -> dict[str, Any]:
+    def to_json_dict(self, path: str | Path | None = None) -> dict[str, Any]:
+        """The JSON object; `path` is the file it is written to (see to_json)."""
+        folder = None if path is None else Path(os.path.realpath(path)).parent
+        settings = self._paths(lambda value: _written_path(value, folder))
         return {
             "tessera": FORMAT_VERSION,
-            "scene": self.scene,
-            self.scene: to_dict(self.params),
-            **{name: to_dict(getattr(self, name)) for name in SHARED},
+            "scene": settings.scene,
+            settings.scene: to_dict(settings.params),
+            **{name: to_dict(getattr(settings, name)) for name in SHARED},
         }
 
-    def to_json(self) -> str:
-        return json.dumps(self.to_json_dict(), indent=2) + "\n"
+    def to_json(self, path: str | Path | None = None) -> str:
+        """The settings as JSON text. Path-valued parameters (subdivision.mesh) are written
+        absolute, or, given the `path` of the file the text goes to and a file inside that file's
+        folder, relative to it: the folder moved with its mesh still reproduces the image."""
+        return json.dumps(self.to_json_dict(path), indent=2) + "\n"
 
     @classmethod
     def from_json_dict(cls, data: Any, source: str = "settings") -> "Settings":
-        from viewer.scenes import get_scene, scene_names
+        """Settings from a parsed JSON object; `source` names it in errors. Paths stay as given."""
+        from viewer.scenes import scene_names
 
         if not isinstance(data, dict):
             raise SettingsError(f"{source}: expected a JSON object with a 'scene' key")
         scene = data.get("scene")
         if not isinstance(scene, str):
-            raise SettingsError(f"{source}: missing 'scene'; valid scenes: {', '.join(scene_names())}")
+            what = "missing 'scene'" if scene is None else f"'scene' is {shown(scene)}, not a name"
+            raise SettingsError(f"{source}: {what}; valid scenes: {', '.join(scene_names())}")
         try:
-            scene_cls = get_scene(scene)
+            scene_cls = _scene(scene)
         except SettingsError as exc:
             raise SettingsError(f"{source}: {exc}") from None
         valid = {"tessera", "scene", scene, *SHARED}
         for key in data:
             if key not in valid:
-                raise SettingsError(f"{source}: unknown key {key!r}; valid keys: {', '.join(sorted(valid))}")
-        if data.get("tessera", FORMAT_VERSION) != FORMAT_VERSION:
-            raise SettingsError(f"{source}: settings format {data['tessera']!r} is not supported (this is {FORMAT_VERSION})")
+                raise SettingsError(f"{source}: unknown key {shown(key)}; valid keys: {', '.join(sorted(valid))}")
+        version = data.get("tessera", FORMAT_VERSION)
+        if type(version) is not int or version != FORMAT_VERSION:  # not True, not 1.0
+            raise SettingsError(f"{source}: settings format {shown(version)} is not supported "
+                                f"(this is {FORMAT_VERSION})")
         return cls(
             scene=scene,
             params=from_dict(scene_cls.Params, data.get(scene, {}), scene, source),
@@ -147,22 +158,47 @@ class Settings:
 
     @classmethod
     def load(cls, path: str | Path) -> "Settings":
-        path = Path(path)
+        """Read a settings file: a regular file of at most MAX_SETTINGS_BYTES of UTF-8 JSON.
+        Relative paths in it (subdivision.mesh) are read against the file's own folder (the real
+        one, symlinks followed). Every problem is one SettingsError line naming the file."""
+        source = shown(Path(path))
+        text = _text(_read_regular(path, source), source)
         try:
-            text = path.read_text(encoding="utf-8")
-        except OSError as exc:
-            raise SettingsError(f"{path}: cannot read settings ({exc.strerror or exc})") from None
-        try:
-            data = json.loads(text)
+            parsed = json.loads(text, parse_int=_json_int)
         except json.JSONDecodeError as exc:
-            raise SettingsError(f"{path}:{exc.lineno}: not valid JSON ({exc.msg})") from None
-        return cls.from_json_dict(data, str(path))
+            raise SettingsError(f"{source}:{exc.lineno}: not valid JSON ({exc.msg})") from None
+        except RecursionError:
+            raise SettingsError(f"{source}: not a settings file (JSON nested too deeply)") from None
+        folder = Path(os.path.realpath(path)).parent
+        return cls.from_json_dict(parsed, source)._paths(lambda value: _read_path(value, folder))
 
     def save(self, path: str | Path) -> None:
+        """Write the settings JSON to `path` (paths relative to its folder where inside it, see to_json).
+        Only a regular file is written: a FIFO or device in the way is refused, never opened to block."""
+        cannot = f"cannot write {shown(Path(path))}"
         try:
-            Path(path).write_text(self.to_json(), encoding="utf-8")
-        except OSError as exc:
-            raise SettingsError(f"cannot write {path}: {exc.strerror or exc}") from None
+            data = self.to_json(path).encode("utf-8")
+            try:
+                _refuse_irregular(os.stat(path), cannot)
+            except FileNotFoundError:
+                pass
+            fd = os.open(path, os.O_WRONLY | os.O_CREAT | _NO_WAIT, 0o666)
+            with os.fdopen(fd, "wb") as f:
+                _refuse_irregular(os.fstat(fd), cannot)  # one swapped in since the stat
+                f.truncate(0)
+                f.write(data)
+        except (OSError, ValueError) as exc:  # ValueError: a NUL in the path
+            raise SettingsError(f"{cannot}: {getattr(exc, 'strerror', None) or exc}") from None
+
+    def _paths(self, change: Callable[[str], str]) -> "Settings":
+        """A copy with `change` applied to every value that names a file (see ParamSpec.is_path)."""
+        replaced = {}
+        for attr in ("params", *SHARED):
+            obj = getattr(self, attr)
+            new = {s.name: change(getattr(obj, s.name)) for s in specs(type(obj)) if s.is_path(getattr(obj, s.name))}
+            if new:
+                replaced[attr] = dataclasses.replace(obj, **new)
+        return dataclasses.replace(self, **replaced) if replaced else self
 
 
 def fit_samples(settings: Settings, max_samples: int | None) -> tuple[Settings, str | None]:
@@ -176,6 +212,98 @@ def fit_samples(settings: Settings, max_samples: int | None) -> tuple[Settings, 
     used = max(n for n in valid if n <= max(max_samples, 1))
     note = f"render.samples={asked} is more than this GL context allows ({max_samples}); drawing with {used}"
     return dataclasses.replace(settings, render=dataclasses.replace(settings.render, samples=used)), note
+
+
+def _scene(name: str):
+    from viewer.scenes import SCENES
+
+    if name not in SCENES:
+        raise SettingsError(f"unknown scene {shown(name)}; valid scenes: {', '.join(SCENES)}")
+    return SCENES[name]
+
+
+class _JsonInt:
+    """An integer in a JSON file longer than Python converts (4300 digits): kept as its digit
+    count, so validation refuses it naming the key, like any other value out of range."""
+
+    def __init__(self, text: str) -> None:
+        self.digits = len(text.lstrip("-"))
+
+    def __repr__(self) -> str:
+        return f"an integer of {self.digits} digits"
+
+
+def _json_int(text: str):
+    try:
+        return int(text)
+    except ValueError:
+        return _JsonInt(text)
+
+
+_NO_WAIT = getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_BINARY", 0)  # a FIFO opens at once; O_BINARY: Windows
+_KINDS = ((stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a FIFO"), (stat.S_ISCHR, "a character device"),
+          (stat.S_ISBLK, "a block device"), (stat.S_ISSOCK, "a socket"))
+
+
+def _refuse_irregular(st: os.stat_result, prefix: str) -> None:
+    if not stat.S_ISREG(st.st_mode):
+        kind = next((name for test, name in _KINDS if test(st.st_mode)), "not a file")
+        raise SettingsError(f"{prefix}: not a regular file ({kind})")
+
+
+def _read_regular(path: str | Path, source: str) -> bytes:
+    """The bytes of `path`, which must be a regular file (symlinks followed) of at most
+    MAX_SETTINGS_BYTES: stat before opening, so a FIFO is never opened, and fstat after opening
+    with O_NONBLOCK, so one swapped in between neither blocks nor is read."""
+    try:
+        st = os.stat(path)
+        _refuse_irregular(st, source)
+        _refuse_large(st.st_size, source)
+        fd = os.open(path, os.O_RDONLY | _NO_WAIT)
+        with os.fdopen(fd, "rb") as f:
+            _refuse_irregular(os.fstat(fd), source)
+            data = f.read(MAX_SETTINGS_BYTES + 1)  # a file that grows, or /proc's size 0, stops here
+    except ValueError:  # "embedded null byte"
+        raise SettingsError(f"{source}: cannot read settings (the path contains a NUL character)") from None
+    except OSError as exc:
+        raise SettingsError(f"{source}: cannot read settings ({exc.strerror or exc})") from None
+    _refuse_large(len(data), source)
+    return data
+
+
+def _refuse_large(size: int, source: str) -> None:
+    if size > MAX_SETTINGS_BYTES:
+        raise SettingsError(f"{source}: too large for a settings file (over {MAX_SETTINGS_BYTES >> 20} MiB)")
+
+
+def _text(data: bytes, source: str) -> str:
+    """The file's bytes as UTF-8 text (a byte order mark is fine); UTF-16 and other bytes are refused."""
+    if data.startswith((b"\xff\xfe", b"\xfe\xff")):
+        raise SettingsError(f"{source}: the file is UTF-16 text; settings files are UTF-8")
+    if b"\0" in data:
+        line = data.count(b"\n", 0, data.index(b"\0")) + 1
+        raise SettingsError(f"{source}:{line}: NUL bytes in the file; settings files are UTF-8 text (is it UTF-16?)")
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line = data.count(b"\n", 0, exc.start) + 1
+        raise SettingsError(f"{source}:{line}: not UTF-8 text (byte 0x{data[exc.start]:02x})") from None
+
+
+def _read_path(value: str, folder: Path) -> str:
+    """A path from a settings file: relative ones are relative to the file's `folder`."""
+    return value if os.path.isabs(os.path.expanduser(value)) else os.path.join(folder, value)
+
+
+def _written_path(value: str, folder: Path | None) -> str:
+    """A path as a settings file records it: relative to the file's `folder` when inside it, else absolute."""
+    absolute = os.path.abspath(os.path.expanduser(value))
+    if folder is not None:
+        try:
+            return Path(os.path.realpath(absolute)).relative_to(folder).as_posix()
+        except ValueError:
+            pass
+    return absolute
 
 
 def _first_key(settings: Settings) -> str:

@@ -170,5 +170,7 @@ class Scene:
     @staticmethod
     def slider(params, key: str) -> tuple[int, str] | None:
         """For an integer parameter: (highest value to offer, a label for the current value), or
-        None for the declared range. Called every frame the panel shows it: keep it cheap."""
+        None for the declared range. Called on the UI thread every frame the panel shows it: keep
+        it cheap, and read no file (a FIFO or a slow network file would freeze the window); what
+        it needs from a file, let build() (on the worker thread) leave for it."""
         return None

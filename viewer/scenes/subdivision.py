@@ -11,7 +11,7 @@ import numpy as np
 
 from geometry import primitives
 from geometry.connectivity.orientation import orient_consistently, orient_faces
-from geometry.errors import GeometryError, TesseraError
+from geometry.errors import GeometryError
 from geometry.meshcheck import mesh_stats
 from geometry.obj import read_obj
 from geometry.polymesh import PolyMesh
@@ -39,7 +39,8 @@ EDGE_COLOR = (0.10, 0.10, 0.12)
 
 @dataclass(frozen=True)
 class SubdivisionParams:
-    mesh: str = param("cube", help=f"A built-in mesh ({', '.join(BUILT_IN)}) or the path of an .obj file")
+    mesh: str = param("cube", path=True, names=BUILT_IN,
+                      help=f"A built-in mesh ({', '.join(BUILT_IN)}) or the path of an .obj file")
     scheme: str = param("catmull-clark", choices=SCHEMES, help="Subdivision scheme")
     level: int = param(2, min=0, max=MAX_LEVEL, step=1, help="Subdivision steps (refused above the face budget)")
     cage: bool = param(True, help="Show the control cage (the base mesh's edges)")
@@ -74,6 +75,9 @@ def base_mesh(name: str, stamp: float = 0.0, up: str = "y", orient: bool = False
         raise GeometryError(f"subdivision.mesh={name!r}: not a built-in mesh ({', '.join(BUILT_IN)}) "
                             "nor an .obj file")
     mesh = read_obj(path).to_polymesh()
+    if mesh.n_faces == 0:  # an empty or comment-only file is valid OBJ, but there is nothing to show
+        raise GeometryError(f"subdivision.mesh: no faces in {path} (an OBJ file needs `f` lines); "
+                            f"or a built-in mesh: {', '.join(BUILT_IN)}")
     if up == "y":
         mesh = PolyMesh(_z_up(mesh.positions), mesh.face_indices, mesh.face_sizes)
     return mesh
@@ -126,17 +130,26 @@ def subdivided(name: str, stamp: float, up: str, orient: bool, scheme: str, leve
 
 
 @lru_cache(maxsize=64)
-def level_range(name: str, stamp: float, up: str, scheme: str) -> tuple[int, tuple[int, ...]] | None:
+def level_range(name: str, stamp: float, up: str, scheme: str) -> tuple[int, tuple[int, ...]]:
     """The level slider's top (the highest level under the face budget) and the predicted faces
-    of levels 0..MAX_LEVEL: once per mesh and scheme, as the panel asks for them every frame.
-    None for a mesh that cannot be read (cached too, so a bad file is not parsed every frame;
-    the build shows why)."""
-    try:
-        base = base_mesh(name, stamp, up)
-    except TesseraError:
-        return None
+    of levels 0..MAX_LEVEL: once per mesh and scheme. Reads the mesh: the build worker only."""
+    base = base_mesh(name, stamp, up)
     top = max_level(scheme, base, MAX_FACES, limit=MAX_LEVEL)
     return top, tuple(predict_faces(scheme, base, level) for level in range(MAX_LEVEL + 1))
+
+
+SLIDER_RANGES = 64
+_slider_ranges: dict[tuple, tuple[int, tuple[int, ...]]] = {}
+"""(mesh as the parameter says it, up, scheme) -> what the last build of it found (level_range).
+The panel's slider reads only this: it runs on the UI thread, which must never read a file (a
+FIFO, a slow network share would freeze the window). Written by the build worker."""
+
+
+def _remember_levels(key: tuple, levels: tuple[int, tuple[int, ...]]) -> None:
+    _slider_ranges.pop(key, None)  # newest last: an edited file's range replaces the old one
+    _slider_ranges[key] = levels
+    while len(_slider_ranges) > SLIDER_RANGES:
+        _slider_ranges.pop(next(iter(_slider_ranges)), None)
 
 
 @lru_cache(maxsize=16)
@@ -202,10 +215,11 @@ class SubdivisionScene(Scene):
 
     @staticmethod
     def slider(p: SubdivisionParams, key: str):
-        """The level slider stops at the face budget and shows the level's face count."""
+        """The level slider stops at the face budget and shows the level's face count, once a
+        build of this mesh and scheme has found them (the declared range until then)."""
         if key != "level":
             return None
-        levels = level_range(*_mesh_key(p.mesh), p.up, p.scheme)
+        levels = _slider_ranges.get((p.mesh, p.up, p.scheme))
         if levels is None:
             return None
         top, faces = levels
@@ -214,7 +228,9 @@ class SubdivisionScene(Scene):
     def build(self, p: SubdivisionParams) -> SceneGeometry:
         name, stamp = _mesh_key(p.mesh)
         base = base_mesh(name, stamp, p.up, p.orient)
-        faces = predict_faces(p.scheme, base, p.level)
+        levels = level_range(name, stamp, p.up, p.scheme)  # orientation changes no face count
+        _remember_levels((p.mesh, p.up, p.scheme), levels)
+        faces = levels[1][p.level]
         if faces > MAX_FACES:
             raise GeometryError(f"subdivision.level={p.level}: {p.scheme} would make {faces:,} faces, over the "
                                 f"budget of {MAX_FACES:,}")
