@@ -324,3 +324,92 @@ def test_a_closed_pipe_ends_the_command_quietly(tmp_path, argv):
     assert proc.stderr == "" and proc.returncode == 141
     if argv[0] == "gallery":
         assert (tmp_path / "g" / "gallery.png").exists() and (tmp_path / "g" / "sphere-strips.json").exists()
+
+
+# -- the wording a new user meets (issue 11, item 10) ---------------------------------------
+
+def _scene_rows(out: str) -> list[str]:
+    return [line for line in out.splitlines() if line.startswith("    ")]
+
+
+def test_scenes_prints_values_as_the_input_takes_them_in_aligned_columns(capsys):
+    code, out, _ = run(capsys, "scenes")
+    assert code == 0
+    rows = _scene_rows(out)
+    assert "True" not in out and "False" not in out  # the input format is true/false
+    assert any(r.split()[:3] == ["display.wireframe", "=", "false"] for r in rows)
+    assert "[0, 2147483647]" in out and "e+09" not in out  # an integer bound is written whole
+    mesh = next(r for r in rows if "subdivision.mesh " in r)
+    assert "the path of a file" in mesh and "a number" not in mesh
+    # every row's "=" and its value column start where every other row's do
+    assert len({r.index(" = ") for r in rows}) == 1
+    value_col = {len(r) - len(r[r.index(" = ") + 3:].lstrip(" ")) for r in rows if "curve.weights " not in r}
+    describe = {r.index(d) for r in rows for d in ("an integer", "a number", "one of", "true or false", "a color")
+                if d in r and r.index(d) > r.index(" = ")}
+    assert len(value_col) == 1 and len(describe) == 1
+
+
+def test_scenes_with_a_name_lists_that_scene_and_the_shared_sections(capsys):
+    code, out, _ = run(capsys, "scenes", "sphere")
+    assert code == 0
+    assert "sphere.latitudes" in out and "display.wireframe" in out
+    assert "terrain." not in out and "curve." not in out
+    code, _, err = run(capsys, "scenes", "sphre")
+    assert code == 2 and "did you mean sphere?" in err
+
+
+def test_samples_help_names_every_accepted_value(capsys):
+    code, out, _ = run(capsys, "render", "--help")
+    assert code == 0
+    assert "0, 1, 2, 4, 8 or 16" in " ".join(out.split())
+
+
+@pytest.mark.parametrize("assignment, words", [
+    ("sphere.latitude=6", ["did you mean sphere.latitudes?"]),
+    ("spere.latitudes=6", ["did you mean sphere?"]),
+    ("sphere.zzz=6", ["valid keys"]),
+])
+def test_a_mistyped_name_gets_a_did_you_mean(capsys, tmp_path, assignment, words):
+    code, _, err = run(capsys, "render", "sphere", "--set", assignment, "--out", str(tmp_path / "x.png"))
+    assert code == 2
+    for w in words:
+        assert w in err
+    if "zzz" in assignment:
+        assert "did you mean" not in err
+
+
+@pytest.mark.parametrize("text", ["1,2;3", "1,2;300,3"])
+def test_bad_points_echo_the_text_typed_not_a_python_tuple(capsys, tmp_path, text):
+    code, _, err = run(capsys, "render", "curve", "--set", f"curve.points={text}", "--out", str(tmp_path / "x.png"))
+    assert code == 2
+    assert repr(text) in err and "((" not in err and "1.0" not in err
+
+
+def test_version(capsys):
+    from importlib.metadata import version
+
+    code, out, _ = run(capsys, "--version")
+    assert code == 0 and out.strip() == f"tessera {version('tessera')}"
+
+
+def test_info_names_the_backend_auto_chose(capsys, monkeypatch):
+    import viewer.context as context
+
+    monkeypatch.delenv("TESSERA_GL_BACKEND", raising=False)
+    answers = {"egl": {"works": False, "error": "no EGL"},
+               "osmesa": {"works": True, "renderer": "r", "version": "4.5", "max_samples": 4, "tessellation": True,
+                          "geometry_shaders": True, "compute": True}}
+    monkeypatch.setattr(context, "probe", lambda name: answers[name])
+    code, out, _ = run(capsys, "info")
+    assert code == 0 and "selected: auto, which gives osmesa" in out
+    code, out, _ = run(capsys, "--backend", "egl", "info")
+    assert "selected: egl, which fails" in out
+
+
+def test_render_reports_what_the_gpu_draws_as_the_window_does(tmp_path, capsys):
+    # the curve is evaluated in the vertex shader and the teapot tessellated: no indexed triangles
+    for scene in ("curve", "teapot"):
+        assert main(["render", scene, "--size", "32x32", "--out", str(tmp_path / f"{scene}.png")]) == 0
+        line = capsys.readouterr().out
+        assert "vertices 0" not in line and "draw calls 0" not in line
+        assert "indices none (drawn unindexed)" in line or scene == "teapot"

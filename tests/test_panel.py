@@ -10,7 +10,7 @@ from imagecompare import GOLDEN, UI_MAX_DIFF_FRACTION, check_golden, compare, lo
 from viewer.imgui_renderer import ImguiRenderer
 from viewer.offscreen import RenderTarget
 from viewer.actions import ActionKind
-from viewer.panel import PANEL_WIDTH, Panel
+from viewer.panel import MAX_WIDTH, MIN_WIDTH, PANEL_WIDTH, Panel
 from viewer.session import Status
 from viewer.settings import Settings
 
@@ -63,7 +63,7 @@ def test_panel_golden(gui, update_golden):
 
 
 @pytest.mark.parametrize("section, key, value", [("sphere", "latitudes", 13), ("display", "wireframe", True),
-                                                 ("sphere", "layout", "list")])
+                                                 ("sphere", "layout", "list"), ("sphere", "normals", "facet")])
 def test_panel_shows_widget_values(gui, section, key, value):
     """Sensitivity: one different widget value fails the panel golden."""
     image, _, _ = draw_panel(gui, SPHERE.with_values(section, **{key: value}))
@@ -91,18 +91,7 @@ def test_clicking_a_checkbox_returns_an_action(gui):
     _, _, _ = gui
     image, panel, _ = draw_panel(gui, SPHERE)
     (x0, y0), (x1, y1) = panel.item_rects["display.wireframe"]
-    io = imgui.get_io()
-    x, y = x0 + 8, (y0 + y1) / 2
-    got = []
-    for down in (None, True, False, None):
-        io.add_mouse_pos_event(x, y)
-        if down is not None:
-            io.add_mouse_button_event(0, down)
-        io.delta_time = 1 / 60
-        imgui.new_frame()
-        got += panel.draw(SPHERE, STATUS, float(SIZE[1]))
-        imgui.render()
-    assert [(a.kind, a.section, a.key, a.value) for a in got] == [(ActionKind.SET, "display", "wireframe", True)]
+    assert _click(panel, SPHERE, x0 + 8, (y0 + y1) / 2) == [(ActionKind.SET, "display", "wireframe", True)]
 
 
 def test_high_dpi_scale_doubles_panel_and_text(offscreen):
@@ -139,8 +128,178 @@ def test_subdivision_level_slider_stops_at_the_face_budget(gui):
     from viewer.scenes.subdivision import MAX_FACES, SubdivisionScene
 
     p = Settings.default("subdivision").with_values("subdivision", mesh="bunny", scheme="loop", level=1).params
+    SubdivisionScene().build(p)  # the slider's range is what a build of this mesh found
     top, text = SubdivisionScene.slider(p, "level")
     assert 5002 * 4**top <= MAX_FACES < 5002 * 4 ** (top + 1)
     assert text == f"({5002 * 4:,} faces)"
     image, _, _ = draw_panel(gui, Settings.default("subdivision"))  # draws with the hint
     assert image.std() > 10
+
+
+# -- text the new user reads (issue 11: glyphs, wrapping, labels, applicability, status line) --
+
+
+def _strings_the_panel_prints() -> set[str]:
+    """Every literal in panel.py, and for every scene and preset: its title, each parameter's
+    label, choices and help, and the stats lines of its build."""
+    import ast
+    import inspect
+
+    import viewer.panel
+    from viewer.params import specs
+    from viewer.scenes import SCENES
+    from viewer.settings import CameraParams, DisplayParams
+
+    out = {n.value for n in ast.walk(ast.parse(inspect.getsource(viewer.panel)))
+           if isinstance(n, ast.Constant) and isinstance(n.value, str)}
+    out |= {keys + what for keys, what in viewer.panel.HELP}
+    for name, cls in SCENES.items():
+        out.add(cls.title)
+        for spec in (*specs(cls.Params), *specs(DisplayParams), *specs(CameraParams)):
+            out |= {spec.label, spec.help, *map(str, spec.choices or ())}
+        for preset in cls.presets:
+            for key, value in cls().build(Settings.preset(name, preset).params).info.items():
+                out.add(f"{key}: {value}")
+    return out
+
+
+def test_every_glyph_the_panel_prints_is_in_the_font(gui):
+    """No '?' boxes: χ, √, ², é, ×, → ... are all in the panel's font (imgui's default has no Greek)."""
+    draw_panel(gui, SPHERE, frames=1)
+    font = imgui.get_font()
+    text = "".join(_strings_the_panel_prints())
+    assert {"χ", "√", "é", "°"} <= set(text)  # the strings do use them (the check is not vacuous)
+    missing = sorted({c for c in text + "²×→…—–" if c.isprintable() and not font.is_glyph_in_font(ord(c))})
+    assert missing == []
+    assert not font.is_glyph_in_font(ord("\u4e2d"))  # a CJK glyph really is missing: the check checks
+
+
+def test_long_text_wraps_inside_the_panel(gui):
+    """A long renderer string, error, note and screenshot path stay inside the panel's width."""
+    long = "a-rather-long-path/" * 8 + "shot.png"
+    status = Status(stats={"vertices": 1, "valences": {3: 8, 4: 120, 5: 12, 6: 3000, 7: 5, 8: 1}},
+                    renderer="llvmpipe (LLVM 15.0.6, 256 bits) 4.5 (Core Profile) Mesa 23.2.1-1~bpo12+rc3 " * 2,
+                    error="sphere.latitudes: 999 is not valid; expected an integer in [1, 256] " * 2,
+                    screenshot=long)
+    image, panel, _ = draw_panel(gui, SPHERE, status)
+    outside = image[:, int(panel.width) + 1 :].reshape(-1, 3).astype(int)
+    assert (np.abs(outside - outside[0]).max(axis=1) > 8).sum() == 0, "text drawn beyond the panel"
+
+
+def test_labels_are_words_and_visible_when_names_real_choices():
+    from viewer.params import specs
+    from viewer.scenes import SCENES
+    from viewer.settings import CameraParams, DisplayParams
+
+    for cls in (*(s.Params for s in SCENES.values()), DisplayParams, CameraParams):
+        by_name = {s.name: s for s in specs(cls)}
+        for spec in by_name.values():
+            assert "_" not in spec.label, (cls.__name__, spec.name, spec.label)
+            for key, wanted in (spec.visible_when or {}).items():
+                assert key in by_name, (spec.name, key)
+                choices = by_name[key].choices or (True, False)
+                assert set(wanted if isinstance(wanted, tuple) else (wanted,)) <= set(choices), (spec.name, key)
+
+
+@pytest.mark.parametrize("scene, values, shown, hidden", [
+    ("shapes", {}, set(), {"shapes.icosphere_level", "shapes.grid_size", "shapes.weighting"}),
+    ("shapes", {"shape": "icosphere", "normals": "vertex"}, {"shapes.icosphere_level", "shapes.weighting"},
+     {"shapes.grid_size"}),
+    ("shapes", {"shape": "grid"}, {"shapes.grid_size"}, {"shapes.icosphere_level"}),
+    ("sphere", {}, {"display.wireframe"}, {"sphere.weighting"}),
+    ("curve", {}, {"display.color", "display.background"},
+     {"display.wireframe", "display.normal_vectors", "display.strip_colors", "curve.weights", "curve.continuity"}),
+    ("curve", {"kind": "piecewise"}, {"curve.continuity"}, {"curve.weights"}),
+    ("terrain", {"algorithm": "diamond-square"}, {"terrain.roughness"}, {"terrain.octaves", "terrain.ridge_offset"}),
+])
+def test_controls_that_do_nothing_are_hidden(gui, scene, values, shown, hidden):
+    settings = Settings.default(scene).with_values(scene, **values) if values else Settings.default(scene)
+    _, panel, _ = draw_panel(gui, settings)
+    assert shown <= set(panel.item_rects)
+    assert not hidden & set(panel.item_rects)
+
+
+def _click(panel: Panel, settings: Settings, x: float, y: float, status: Status = STATUS) -> list:
+    io, got = imgui.get_io(), []
+    for down in (None, True, False, None):
+        io.add_mouse_pos_event(x, y)
+        if down is not None:
+            io.add_mouse_button_event(0, down)
+        io.delta_time = 1 / 60
+        imgui.new_frame()
+        got += panel.draw(settings, status, float(SIZE[1]))
+        imgui.render()
+    return [(a.kind, a.section, a.key, a.value) for a in got]
+
+
+@pytest.mark.parametrize("scene", ["sphere", "shapes", "terrain", "teapot", "subdivision"])
+def test_facet_normals_has_one_control_the_scenes_normals(gui, scene):
+    """No separate 'facet normals' checkbox: the scene's normals radio buttons are the one
+    control, and clicking 'facet' sets that parameter."""
+    settings = Settings.default(scene).with_values(scene, normals="vertex")
+    _, panel, _ = draw_panel(gui, settings)
+    (x0, y0), (x1, y1) = panel.item_rects["display.facet_normals"]
+    (n0, m0), (n1, m1) = panel.item_rects[f"{scene}.normals"]
+    assert n0 <= x0 and x1 <= n1 and m0 <= y0 and y1 <= m1  # inside the normals row
+    assert _click(panel, settings, x0 + 6, (y0 + y1) / 2) == [(ActionKind.SET, scene, "normals", "facet")]
+
+
+def test_status_messages_keep_every_widget_in_place(gui):
+    """Building, an error, a note and a saved screenshot show in the status area at the bottom:
+    no widget moves when they appear (a slider being dragged stays under the pointer)."""
+    _, quiet, _ = draw_panel(gui, SPHERE)
+    busy = Status(stats=STATUS.stats, frame_ms=16.0, renderer="test renderer", building="building ... 1.2 s",
+                  error="sphere.latitudes: 999 is not valid; expected an integer in [1, 256]",
+                  note="samples: 16 asked, 4 used", screenshot="screenshots/sphere-0001.png")
+    image, loud, _ = draw_panel(gui, SPHERE, busy)
+    assert loud.item_rects == quiet.item_rects
+    (_, top), (_, bottom) = loud.item_rects["status"]
+    assert bottom > SIZE[1] - 20 and top > max(y1 for k, ((_, _), (_, y1)) in loud.item_rects.items()
+                                               if k not in ("status", "screenshot"))
+    r, g, b = (image[int(top) :, : int(loud.width), i].astype(int) for i in range(3))
+    assert ((r > 200) & (g < 100) & (b < 100)).sum() > 100  # the error is there, in red
+
+
+def test_panel_width_follows_a_drag_of_its_right_edge_and_is_kept(gui):
+    """The panel resizes from its right edge (mouse events through imgui's IO queue), within
+    MIN_WIDTH..MAX_WIDTH, and keeps the width frame after frame."""
+    _, panel, _ = draw_panel(gui, SPHERE)
+    io = imgui.get_io()
+    io.display_size = (1200, SIZE[1])
+
+    def frame(pos=None, down=None):
+        if pos is not None:
+            io.add_mouse_pos_event(*pos)
+        if down is not None:
+            io.add_mouse_button_event(0, down)
+        io.delta_time = 1 / 60
+        imgui.new_frame()
+        panel.draw(SPHERE, STATUS, float(SIZE[1]))
+        imgui.render()
+
+    def drag(dx):
+        x = panel.width - 1
+        frame((x, 300))
+        frame((x, 300))
+        frame(down=True)
+        for i in range(1, 11):
+            frame((x + dx * i / 10, 300))
+        frame(down=False)
+        frame()
+
+    drag(120)
+    assert panel.width == pytest.approx(PANEL_WIDTH + 120, abs=2)
+    for _ in range(5):
+        frame()
+    assert panel.width == pytest.approx(PANEL_WIDTH + 120, abs=2)
+    drag(-400)
+    assert panel.width == MIN_WIDTH
+    drag(2000)
+    assert panel.width == MAX_WIDTH
+
+
+def test_popups_are_opaque_and_slider_grabs_let_the_value_show(gui):
+    draw_panel(gui, SPHERE, frames=1)
+    style = imgui.get_style()
+    assert style.color_(imgui.Col_.popup_bg).w == 1.0
+    assert style.color_(imgui.Col_.slider_grab).w < 0.7

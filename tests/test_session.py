@@ -234,3 +234,61 @@ def test_a_view_too_small_to_save_is_an_error_in_the_panel():
     s = session()
     assert s.screenshot_settings(8, 300) is None
     assert "render.width" in s.status.error
+
+
+# -- each scene keeps its own camera (issue 11, item 9) -------------------------------------
+
+def test_each_scene_keeps_its_own_camera_and_a_new_one_starts_framed():
+    s = session("shapes")
+    side = CameraParams(azimuth=90.0, elevation=0.0, distance=2.0)
+    s.set_camera(side)
+    s.apply(Action(ActionKind.SCENE, value="terrain"))
+    assert s.settings.camera == CameraParams()  # first time: framed on the terrain, not the cube's side view
+    s.set_camera(CameraParams(azimuth=-10.0))
+    s.set_value("camera", "fov", 60.0)  # a panel edit is the terrain's camera too
+    s.apply(Action(ActionKind.SCENE, value="shapes"))
+    assert s.settings.camera == side
+    s.apply(Action(ActionKind.SCENE, value="terrain"))
+    assert s.settings.camera == CameraParams(azimuth=-10.0, fov=60.0)
+    s.apply(Action(ActionKind.RESET_CAMERA))
+    s.apply(Action(ActionKind.SCENE, value="shapes"))
+    assert s.settings.camera == side  # R resets the scene on screen only
+
+
+def test_the_starting_camera_belongs_to_the_starting_scene():
+    start = Settings.default("sphere").with_override("camera.azimuth=120")
+    s = Session(start)
+    s.select_scene("curve")
+    assert s.settings.camera == CameraParams()
+    s.select_scene("sphere")
+    assert s.settings.camera.azimuth == 120.0
+
+
+def test_a_scene_that_fails_to_build_goes_back_with_the_last_scenes_own_camera():
+    s = session("sphere")
+    s.built(s.build_request())
+    s.set_camera(CameraParams(azimuth=77.0))
+    s.select_scene("subdivision")
+    s.set_value("subdivision", "mesh", "/nonexistent/x.obj")
+    s.build_failed("subdivision.mesh: cannot read /nonexistent/x.obj")
+    assert s.settings.scene == "sphere" and s.settings.camera.azimuth == 77.0
+
+
+def test_escape_closes_a_popup_then_cancels_a_drag_and_only_then_quits():
+    assert Session.escape(popup_open=True, dragging=True) == "close_popup"
+    assert Session.escape(popup_open=False, dragging=True) == "cancel_drag"
+    assert Session.escape(popup_open=False, dragging=False) == "quit"
+
+
+# -- stats that do not mislead (issue 11, item 6) ---------------------------------------------
+
+def test_the_frame_time_is_the_last_real_renders_not_the_still_images():
+    from viewer.session import FrameClock
+
+    clock = FrameClock()
+    assert clock.tick(0.229, "fast") == pytest.approx(229.0)  # orbiting: single-sampled frames
+    assert clock.tick(0.219, "fast") == pytest.approx(228.0)  # smoothed
+    assert clock.tick(0.480, "refine") == pytest.approx(480.0)  # the still image's MSAA render, as it is
+    for _ in range(50):  # re-showing the cached image (21 ms of blit and swap) changes nothing
+        assert clock.tick(0.021, "cached") == pytest.approx(480.0)
+    assert clock.tick(0.5, "") == pytest.approx(480.0)  # nothing drawn (no scene yet)

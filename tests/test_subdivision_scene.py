@@ -217,3 +217,48 @@ def test_orient_repairs_a_file_that_butterfly_refuses(tmp_path):
     tri = g.positions[g.draws[0].indices.reshape(-1, 3)] if p is None else p
     n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
     assert (np.einsum("ij,ij->i", n, tri.mean(axis=1)) > 0).all()
+
+
+# -- each shipped mesh stands upright (issue 11, item 9) -----------------------------------
+
+def _provenance_up_axes() -> dict[str, str]:
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[1] / "assets" / "PROVENANCE.md").read_text(encoding="utf-8")
+    section = text.split("## Up axes", 1)[1].split("\n## ", 1)[0]
+    return {line[2:].split(":")[0]: line.split(":")[1].split()[0] for line in section.splitlines()
+            if line.startswith("- ")}
+
+
+def test_every_shipped_mesh_has_its_up_axis_stored_as_provenance_says():
+    from viewer.scenes.subdivision import ASSET_UP, ASSETS
+
+    assert set(ASSET_UP) == set(ASSETS)
+    assert _provenance_up_axes() == {ASSETS[name]: up for name, up in ASSET_UP.items()}
+
+
+@pytest.mark.parametrize("name", ["bunny", "spot_cage", "spot", "suzanne", "bob", "blub"])
+def test_a_shipped_mesh_is_read_with_its_own_up_axis_whatever_subdivision_up_says(name):
+    from geometry.obj import read_obj
+    from viewer.resources import asset_dir
+    from viewer.scenes.subdivision import ASSET_UP, ASSETS, base_mesh
+
+    raw = read_obj(asset_dir() / ASSETS[name]).positions
+    for up in ("y", "z"):
+        v = base_mesh(name, 0.0, up).positions
+        height = v[:, 2].max() - v[:, 2].min()
+        file_up = raw[:, 1] if ASSET_UP[name] == "y" else raw[:, 2]
+        assert height == pytest.approx(file_up.max() - file_up.min())
+
+
+def test_suzanne_looks_along_minus_y_with_her_top_up():
+    from viewer.scenes.subdivision import base_mesh
+
+    v = base_mesh("suzanne", 0.0, "y").positions  # the default subdivision.up
+    lo, hi = v.min(axis=0), v.max(axis=0)
+    assert hi[0] - lo[0] > hi[2] - lo[2] > hi[1] - lo[1]  # wide (ears), tall, shallow
+    front = v[np.argmin(v[:, 1])]
+    top = v[np.argmax(v[:, 2])]
+    assert abs(front[0]) < 1.0 and abs(top[0]) < 1.0  # the brow in front and the crown on top: on the midline
+    # the front of the face (brow, nose) is in the upper half, the chin below
+    assert front[2] > 0

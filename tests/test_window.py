@@ -92,6 +92,19 @@ def test_escape_quits(driven):
     assert r["closing_after_esc"] is True
 
 
+def test_escape_closes_an_open_combo_first_then_cancels_a_drag(driven):
+    _, r = driven
+    assert r["combo_open_before_esc"] is True
+    assert r["esc_with_combo"] == [False, False]  # the window stays; the combo is closed
+    assert r["esc_during_drag"] == [False, True, True]  # stays; the camera back where the drag began
+
+
+def test_each_scene_keeps_its_own_camera_in_the_window(driven):
+    _, r = driven
+    assert r["curve_camera_is_fresh"] is True  # not the sphere's orbited camera
+    assert r["sphere_camera_kept"] == [True, True, True]
+
+
 def test_curve_points_are_dragged_in_the_view_and_added_from_the_panel(driven):
     _, r = driven
     assert r["scene_after_3"] == "curve"
@@ -179,3 +192,21 @@ def test_s_before_the_first_build_is_done_says_there_is_nothing_to_save_yet(driv
     assert "nothing to take a screenshot of yet" in r["slow_start_screenshot_error"]
     png = Path(r["slow_start_screenshot"])  # once the scene is on screen, S saves it
     assert png.exists() and png.with_suffix(".json").exists()
+
+
+def test_stats_count_curves_and_gpu_patches(driven):
+    _, r = driven
+    curve = r["curve_stats"]
+    assert curve["vertices"] >= r["curve_samples"] and curve["draw calls"] >= 2  # the curve + its overlays
+    assert curve["indices"] == "none (drawn unindexed)" and curve["triangles"] == 0
+    teapot, level = r["teapot_stats"], r["teapot_level"]
+    assert teapot["vertices"] == 32 * (level + 1) ** 2 and teapot["triangles"] == 32 * 2 * level**2
+    assert teapot["indices"] == "none (drawn unindexed)" and teapot["draw calls"] >= 1
+
+
+def test_at_rest_the_frame_time_is_the_last_real_render_and_says_still_image(driven):
+    _, r = driven
+    (view, ms), (view_later, ms_later) = r["teapot_still"], r["teapot_still_later"]
+    assert view.startswith("still image") and view_later == view
+    assert ms > 0 and ms_later == ms  # 30 re-shown frames later: still the MSAA render's time
+    assert r["teapot_moving_view"] is None

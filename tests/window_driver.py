@@ -227,10 +227,18 @@ frames(app, 2)
 results["note_after_reset"] = app.session.status.note
 
 # 7. the curve editor: key 3 selects it; a control point is dragged with the real pointer
+sphere_camera = app.session.settings.camera  # orbited in 3.
 xdo("mousemove", str(wx + 700), str(wy + 300))
 xdo("key", "3")
 frames(app, 4)
 results["scene_after_3"] = app.session.settings.scene
+results["curve_camera_is_fresh"] = app.session.settings.camera == type(sphere_camera)()
+xdo("key", "2")  # back on the sphere: its own orbited camera, then on to the curve again
+frames(app, 4)
+results["sphere_camera_kept"] = [app.session.settings.scene == "sphere", app.session.settings.camera == sphere_camera,
+                                 sphere_camera != type(sphere_camera)()]
+xdo("key", "3")
+frames(app, 4)
 before_points = app.session.settings.params.points
 sx, sy = app.view2d().to_window(np.array(before_points))[2]
 wx, wy = glfw.get_window_pos(window._window)
@@ -250,6 +258,23 @@ results["camera_after_point_drag"] = [app.session.settings.camera.azimuth, app.s
 click(app, "curve.add_point")
 results["points_after_add"] = len(app.session.settings.params.points)
 grab(app, "curve")
+results["curve_stats"] = {k: app.session.status.stats.get(k) for k in ("vertices", "indices", "triangles", "draw calls")}
+results["curve_samples"] = app.session.settings.params.samples
+
+# 7b. the teapot's stats count what the GPU tessellates; at rest the frame time is the still image's
+# MSAA render (not the blit that re-shows it) and the panel says a still image is shown
+app.session.select_scene("teapot")
+wait_for_build(app)
+settle(app)
+frames(app, 3)
+results["teapot_stats"] = {k: app.session.status.stats.get(k) for k in ("vertices", "indices", "triangles", "draw calls")}
+results["teapot_level"] = app.session.settings.params.tess_level
+results["teapot_still"] = [app.session.status.stats.get("view"), app.session.status.frame_ms]
+frames(app, 30)  # only the cached image is shown meanwhile
+results["teapot_still_later"] = [app.session.status.stats.get("view"), app.session.status.frame_ms]
+app.session.set_camera(app.session.settings.camera.__class__(azimuth=10.0))
+frames(app, 2)
+results["teapot_moving_view"] = app.session.status.stats.get("view")
 
 # 8. terrain: while a slider moves, a 513^2 grid is previewed at 257^2, then built in full
 app.session.select_scene("terrain")
@@ -350,6 +375,30 @@ results["mesh_after_empty_obj"] = app.session.settings.params.mesh
 results["empty_obj_view_change"] = changed_fraction(view_of(app, good), view_of(app, failed))
 results["empty_obj_red_pixels"] = red_pixels(app, failed)
 
+# 12b. Esc closes an open combo first, then cancels a drag, and only then quits
+click(app, "subdivision.scheme")  # opens the combo's popup
+results["combo_open_before_esc"] = app._popup_open
+xdo("key", "Escape")
+frames(app, 4)
+results["esc_with_combo"] = [bool(window.is_closing), app._popup_open]
+vx, vy = glfw.get_window_pos(window._window)
+xdo("mousemove", str(vx + 700), str(vy + 300))
+frames(app, 2)
+camera_before_drag = app.session.settings.camera
+xdo("mousedown", "1")
+frames(app, 2)
+xdo("mousemove_relative", "--", "50", "0")
+frames(app, 3)
+moved_during_drag = app.session.settings.camera != camera_before_drag
+xdo("key", "Escape")
+frames(app, 2)
+xdo("mousemove_relative", "--", "30", "0")  # the button is still down: the drag stays cancelled
+frames(app, 3)
+xdo("mouseup", "1")
+frames(app, 2)
+results["esc_during_drag"] = [bool(window.is_closing), moved_during_drag,
+                              app.session.settings.camera == camera_before_drag]
+
 # 13. S with a 3D view too small for render.width (the panel takes all of a 200 px window)
 shots = OUT / "shots"
 shots_before = sorted(shots.iterdir())
@@ -364,7 +413,7 @@ results["tiny_screenshot_error"] = app.session.status.error
 results["tiny_screenshot_new_files"] = [p.name for p in sorted(shots.iterdir()) if p not in shots_before]
 results["tiny_still_open"] = not window.is_closing
 
-# 14. Esc quits
+# 14. Esc with nothing open quits
 xdo("key", "Escape")
 frames(app, 3)
 results["closing_after_esc"] = bool(window.is_closing)

@@ -23,7 +23,7 @@ from viewer.panel import Panel
 from viewer.progressive import ProgressiveView
 from viewer.renderer import Renderer
 from viewer.scenes import SCENES
-from viewer.session import Session
+from viewer.session import FrameClock, Session
 from viewer.settings import Settings
 from viewer.view2d import View2D
 
@@ -48,8 +48,8 @@ def open_window(size=(1280, 720), title="tessera", vsync=True):
 
 
 def key_actions(keys) -> dict[int, Action]:
-    """The keys that send actions (`keys`: moderngl-window's key constants). Esc (quit) is
-    moderngl-window's own."""
+    """The keys that send actions (`keys`: moderngl-window's key constants). Esc is the
+    window's own (App._escape): it closes a popup or cancels a drag before it quits."""
     names = list(SCENES)
     actions = {
         keys.F: Action(ActionKind.TOGGLE_FACET),
@@ -80,8 +80,12 @@ class App:
         self._keys = key_actions(window.keys)
         self._drag_button: int | None = None
         self._drag_handle: int | None = None
+        self._drag_start = None  # (camera, scene params) when the drag began: what Esc goes back to
+        self._popup_open = False  # a combo or other popup open in the panel, as of the last frame
+        self._close_popups = False  # Esc asked: closed in the next frame
+        window.exit_key = None  # Esc is ours: see _escape
         self._last_click = (0.0, 0.0, 0.0)
-        self._frame_ms = 0.0
+        self._clock = FrameClock()
         self._last_time = time.perf_counter()
         self._connect()
         self._ensure_mesh()
@@ -120,7 +124,8 @@ class App:
     def frame(self) -> None:
         now = time.perf_counter()
         dt, self._last_time = now - self._last_time, now
-        self._frame_ms = dt * 1e3 if self._frame_ms == 0 else 0.9 * self._frame_ms + 0.1 * dt * 1e3
+        frame_ms = self._clock.tick(dt, self.view.last_pass)  # the pass of the frame dt was spent on
+        self.view.last_pass = ""
         session, status = self.session, self.session.status
         io = imgui.get_io()
         w, h = self.window.size
@@ -130,11 +135,18 @@ class App:
         io.delta_time = max(dt, 1e-4)
 
         imgui.new_frame()
+        if self._close_popups:
+            imgui.internal.close_popups_except_modals()
+            self._close_popups = False
         if session.panel_visible:
             status.stats = dict(self.mesh.stats) if self.mesh else {}
-            status.frame_ms = self._frame_ms
+            if self.mesh and self.view.refined:
+                status.stats["view"] = "still image (its MSAA render's time above)"
+            status.frame_ms = frame_ms
             for action in self.panel.draw(session.settings, status, float(h)):
                 session.apply(action)
+        # a widget held (a slider mid-drag) counts as open too: Esc lets go of nothing by quitting
+        self._popup_open = imgui.is_popup_open("", imgui.PopupFlags_.any_popup_id) or imgui.is_any_item_active()
         imgui.render()
         if session.take_screenshot_request():
             self.screenshot()
@@ -209,6 +221,7 @@ class App:
         if imgui.get_io().want_capture_mouse or not self._in_view(x):
             return
         self._drag_button = button
+        self._drag_start = (self.session.settings.camera, self.session.settings.params)
         self._drag_handle = self._pick_handle(x, y) if button == 1 else None
         if button == 1 and self._drag_handle is None:
             t0, x0, y0 = self._last_click
@@ -253,10 +266,30 @@ class App:
     def _on_key(self, key, action, modifiers) -> None:
         keys = self.window.keys
         self.input.key(key, action == keys.ACTION_PRESS or action == glfw.REPEAT, modifiers)
+        if action == keys.ACTION_PRESS and key == keys.ESCAPE:
+            self._escape()
+            return
         if action != keys.ACTION_PRESS or imgui.get_io().want_text_input:
             return
         if key in self._keys:
             self.session.apply(self._keys[key])
+
+    def _escape(self) -> None:
+        """Esc: close the open popup (a text field's edit, which imgui cancels itself, and a
+        slider being dragged count as one), else cancel the drag in the view, else quit."""
+        popup = self._popup_open or imgui.get_io().want_text_input
+        what = self.session.escape(popup_open=popup, dragging=self._drag_button is not None)
+        if what == "close_popup":
+            self._close_popups = True
+        elif what == "cancel_drag":
+            camera, params = self._drag_start
+            if self._drag_handle is not None:
+                self.session.edit_scene(lambda _: params)
+            else:
+                self.session.set_camera(camera)
+            self._drag_button = self._drag_handle = None
+        else:
+            self.window.close()
 
 
 def run_window(settings: Settings, size=(1280, 720), screenshot_dir: Path = Path("screenshots")) -> None:

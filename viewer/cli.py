@@ -27,6 +27,7 @@ class _Parser(argparse.ArgumentParser):
 
 def _parser() -> argparse.ArgumentParser:
     p = _Parser(prog="tessera", description="Real-time demo of geometric representations (OpenGL).")
+    p.add_argument("--version", action="version", version=f"%(prog)s {_version()}")
     p.add_argument("--backend", help="offscreen GL backend: auto (default), egl or osmesa; also $TESSERA_GL_BACKEND")
     window = p.add_argument_group("the window (no COMMAND)")
     window.add_argument("--scene", dest="window_scene", metavar="SCENE", help="scene to open (default: the first, see `tessera scenes`)")
@@ -37,7 +38,8 @@ def _parser() -> argparse.ArgumentParser:
     window.add_argument("--screenshot-dir", default="screenshots", metavar="DIR", help="where S / Screenshot writes")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
 
-    sub.add_parser("scenes", help="list scenes and every parameter with default, range and help")
+    sc = sub.add_parser("scenes", help="list scenes and every parameter with default, range and help")
+    sc.add_argument("scene", nargs="?", help="only this scene (and the shared sections)")
 
     r = sub.add_parser("render", help="render one scene to a PNG offscreen")
     r.add_argument("scene", nargs="?", help="scene name (see `tessera scenes`); optional with --settings")
@@ -63,7 +65,7 @@ def _common_render_args(p: argparse.ArgumentParser, default_size: str | None = N
     p.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE",
                    help="override a parameter, e.g. sphere.latitudes=6 or display.wireframe=true (repeatable)")
     p.add_argument("--size", default=default_size, metavar="WxH", help="image size, e.g. 800x600")
-    p.add_argument("--samples", type=str, metavar="N", help="MSAA samples: 0, 2, 4, 8 or 16")
+    p.add_argument("--samples", type=str, metavar="N", help=f"MSAA samples: {_samples_choices()} (0: off)")
     p.add_argument("--backend", dest="sub_backend", help=argparse.SUPPRESS)
 
 
@@ -156,12 +158,20 @@ def cmd_scenes(args) -> int:
     from viewer.params import specs
     from viewer.scenes import SCENES
 
+    if args.scene is not None:
+        Settings.default(args.scene)  # an unknown name is refused as everywhere else
+    scenes = {n: s for n, s in SCENES.items() if args.scene in (None, n)}
+    sections = [*((n, s.Params) for n, s in scenes.items()), *SHARED.items()]
+    # one column width for every table, so keys, defaults and what is valid line up
+    key_w = max(len(f"{n}.{s.name}") for n, cls in sections for s in specs(cls))
+    value_w = max(len(_format_value(s.default, _DEFAULT_W)) for _, cls in sections for s in specs(cls))
+
     def show(section: str, cls: type) -> None:
         for s in specs(cls):
-            valid = s.describe_valid()
-            print(f"    {section}.{s.name} = {_format_value(s.default):<10} {valid}. {s.help}")
+            key = f"{section}.{s.name}"
+            print(f"    {key:<{key_w}} = {_format_value(s.default, _DEFAULT_W):<{value_w}}  {s.describe_valid()}. {s.help}")
 
-    for name, scene in SCENES.items():
+    for name, scene in scenes.items():
         print(f"{name}: {scene.title}   presets: {', '.join(scene.presets)}")
         show(name, scene.Params)
     print("shared sections (every scene):")
@@ -170,8 +180,31 @@ def cmd_scenes(args) -> int:
     return 0
 
 
+_DEFAULT_W = 24  # a longer default (control points) is cut to this, so the column stays narrow
+
+
+def _version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("tessera")
+    except PackageNotFoundError:
+        return "(not installed)"
+
+
+def _samples_choices() -> str:
+    from viewer.params import spec_of
+    from viewer.settings import RenderParams
+
+    choices = [str(c) for c in spec_of(RenderParams, "samples", "render").choices]
+    return ", ".join(choices[:-1]) + " or " + choices[-1]
+
+
 def _format_value(value, limit: int = 40) -> str:
-    """A value as --set takes it: numbers "a,b,c", points "x,y; x,y" (shortened when long)."""
+    """A value as --set takes it: numbers "a,b,c", points "x,y; x,y" (shortened when long),
+    booleans true/false."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
     if isinstance(value, tuple):
         text = "; ".join(",".join(f"{c:g}" for c in v) for v in value) if value and isinstance(value[0], tuple) \
             else ",".join(f"{c:g}" for c in value)
@@ -183,18 +216,22 @@ def cmd_info(args) -> int:
     from viewer.context import BACKENDS, ENV_VAR, probe, requested_backend
 
     choice = requested_backend(args.backend)
-    any_works = False
+    working = []
     for name in BACKENDS:
         r = probe(name)
         if r.get("works"):
-            any_works = True
+            working.append(name)
             print(f"{name:7s} works: {r['renderer']}; OpenGL {r['version']}; max samples {r['max_samples']}; "
                   f"tessellation {'yes' if r['tessellation'] else 'no'}; geometry shaders {'yes' if r['geometry_shaders'] else 'no'}; "
                   f"compute {'yes' if r['compute'] else 'no'}")
         else:
             print(f"{name:7s} fails: {r.get('error')}")
-    print(f"selected: {choice} (--backend or ${ENV_VAR}; auto tries {' then '.join(BACKENDS)})")
-    return 0 if any_works else 2
+    if choice == "auto":
+        chosen = f"auto, which gives {working[0]}" if working else "auto, which finds none that works"
+    else:
+        chosen = choice if choice in working else f"{choice}, which fails"
+    print(f"selected: {chosen} (--backend or ${ENV_VAR}; auto tries {' then '.join(BACKENDS)})")
+    return 0 if working else 2
 
 
 def cmd_default(args) -> int:

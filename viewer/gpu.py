@@ -93,6 +93,7 @@ class GpuMesh:
             "draw calls": len(self.ranges) + (self.patch_draws(self.patches.level) if self.patches is not None else 0),
             **geometry.info,
         }
+        self.stats.update(drawn_stats(self))  # the window and `tessera render` report the same counts
 
     def patch_draws(self, level: int) -> int:
         per_draw = max(1, TESS_VERTEX_BUDGET // (level + 1) ** 2)
@@ -162,3 +163,29 @@ class GpuMesh:
         for buf in [self.vbo, self.ibo, self.patch_vbo, *(b for _, b in self.lines), *(b for _, b in self.curves)]:
             if buf is not None:
                 buf.release()
+
+
+def drawn_stats(mesh: GpuMesh) -> dict:
+    """Vertices, indices and draw calls of everything the renderer draws for `mesh`, not only its
+    indexed triangles: the vertices the GPU tessellates from patches, curve samples the vertex
+    shader evaluates, overlay lines, and each of their draws (mirrors Renderer.draw)."""
+    vertices, draws = mesh.stats["vertices"], len(mesh.ranges)
+    patches = mesh.patches
+    if patches is not None:
+        n, level = len(patches.control), patches.level
+        vertices += n * (level + 1) ** 2
+        draws += mesh.patch_draws(level)
+        if patches.isolines > 1:
+            per_patch = patches.isolines * (max(level, 8) + 1)
+            vertices += 2 * n * per_patch
+            per_draw = max(1, min(n, TESS_VERTEX_BUDGET // per_patch))
+            draws += 2 * -(-n // per_draw)
+    for line, _ in mesh.lines:
+        vertices, draws = vertices + len(line.positions), draws + 1
+    for curve, _ in mesh.curves:
+        passes = (curve.samples > 1) + (curve.sample_points or curve.samples == 1)
+        vertices, draws = vertices + passes * curve.samples, draws + passes
+    out = {"vertices": vertices, "draw calls": draws}
+    if not mesh.stats["indices"] and vertices:
+        out["indices"] = "none (drawn unindexed)"
+    return out

@@ -6,18 +6,30 @@ the session validates and applies them, so the panel never holds state the setti
 
 from __future__ import annotations
 
+import os
+
+import imgui_bundle
 from imgui_bundle import imgui
 
 from viewer.actions import Action, ActionKind
 from viewer.params import Color, Numbers, ParamSpec, specs
 from viewer.scenes import SCENES
-from viewer.session import Status, facet_choice
+from viewer.session import Status
 from viewer.settings import CameraParams, DisplayParams, Settings
 
 ERROR_COLOR = imgui.ImVec4(0.95, 0.25, 0.22, 1.0)
 MUTED = imgui.ImVec4(0.65, 0.67, 0.72, 1.0)
 BUILDING_COLOR = NOTE_COLOR = imgui.ImVec4(0.95, 0.78, 0.30, 1.0)
-PANEL_WIDTH = 330.0  # points; the 3D view takes the rest of the window
+PANEL_WIDTH = 330.0  # points, at first; the user drags the panel's right edge (MIN..MAX_WIDTH)
+MIN_WIDTH, MAX_WIDTH = 240.0, 900.0
+STATUS_LINES = 4  # lines at the bottom for building, errors, notes, the saved screenshot
+# Fonts imgui-bundle ships (Apache-2.0 Roboto; GUST-licensed Latin Modern Math for the arrows and
+# symbols Roboto lacks, merged into it): imgui's own ProggyClean has no Greek (χ), √ or ²
+FONT_DIR = os.path.join(os.path.dirname(imgui_bundle.__file__), "assets", "fonts")
+FONTS = ("Roboto/Roboto-Regular.ttf", "latex/latinmodern-math.otf")
+FONT_SIZE = 13.0
+# mesh-only display toggles: a 2D scene (the curve editor) draws no triangles to apply them to
+MESH_DISPLAY = ("wireframe", "wire_width", "normal_vectors", "normal_length", "strip_colors")
 BACKGROUND = (0.18, 0.18, 0.19)
 LABEL_WIDTH = 112.0  # points kept right of each widget for its label
 
@@ -26,14 +38,14 @@ HELP = (
     ("right / middle drag", "pan"),
     ("wheel", "zoom"),
     ("double-click", "re-frame the scene"),
-    ("F", "facet / vertex normals"),
+    ("F", "facet / smooth normals"),
     ("W", "wireframe"),
     ("N", "normal vectors"),
-    ("1-9", "scenes"),
+    (f"1-{len(SCENES)}" if len(SCENES) > 1 else "1", "scenes"),
     ("S", "screenshot (PNG + settings JSON)"),
     ("R", "reset camera"),
     ("H", "hide / show this panel"),
-    ("Esc", "quit"),
+    ("Esc", "close a popup, cancel a drag; else quit"),
 )
 
 
@@ -42,10 +54,20 @@ class Panel:
         """`ui_scale`: the monitor's content scale (2 on a high-DPI screen) for sizes and fonts."""
         self.ui_scale = ui_scale
         self.width = PANEL_WIDTH * ui_scale
+        """The panel's width in points; the user resizes it, and it is kept for the session."""
+        load_font()
         style = imgui.get_style()
         if ui_scale != 1.0:
             style.scale_all_sizes(ui_scale)
             style.font_scale_dpi = ui_scale
+        # popups and tooltips opaque (not see-through over the widgets behind), and a slider's
+        # grab a thin translucent bar, so the value it is drawn over stays readable
+        for col in (imgui.Col_.popup_bg, imgui.Col_.child_bg):
+            c = style.color_(col)
+            style.set_color_(col, imgui.ImVec4(c.x, c.y, c.z, 1.0 if col == imgui.Col_.popup_bg else 0.0))
+        style.set_color_(imgui.Col_.slider_grab, imgui.ImVec4(0.45, 0.62, 0.95, 0.55))
+        style.set_color_(imgui.Col_.slider_grab_active, imgui.ImVec4(0.55, 0.72, 1.0, 0.7))
+        style.grab_min_size = 6.0 * ui_scale
         # The panel's background is one opaque fill (clear_background), not imgui's blended
         # window quad: on a software rasterizer that more than halves what the background costs.
         style.set_color_(imgui.Col_.window_bg, imgui.ImVec4(*BACKGROUND, 0.0))
@@ -60,25 +82,29 @@ class Panel:
     def draw(self, settings: Settings, status: Status, height: float) -> list[Action]:
         actions: list[Action] = []
         self.item_rects = {}
+        s = self.ui_scale
         imgui.set_next_window_pos((0.0, 0.0))
+        # the height follows the window; the width is the user's (the right edge drags)
+        imgui.set_next_window_size_constraints((MIN_WIDTH * s, height), (MAX_WIDTH * s, height))
         imgui.set_next_window_size((self.width, height))
-        flags = imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_resize | imgui.WindowFlags_.no_collapse
+        flags = imgui.WindowFlags_.no_move | imgui.WindowFlags_.no_collapse | imgui.WindowFlags_.no_scrollbar
         imgui.begin("tessera", None, flags)
+        self.width = imgui.get_window_width()
 
-        imgui.push_item_width(-LABEL_WIDTH * self.ui_scale)
+        # everything but the status area scrolls; the status area keeps its place and height, so
+        # a message appearing never moves a widget (not mid-drag either)
+        line = imgui.get_text_line_height_with_spacing()
+        style = imgui.get_style()
+        status_height = (STATUS_LINES * line + imgui.get_frame_height() + style.item_spacing.y * 2
+                         + style.window_padding.y)
+        imgui.begin_child("controls", (0.0, -status_height))
+        imgui.push_item_width(-LABEL_WIDTH * s)
         names = list(SCENES)
         labels = [f"{i + 1}  {n}" for i, n in enumerate(names)]
         changed, index = imgui.combo("scene", names.index(settings.scene), labels)
         if changed:
             actions.append(Action(ActionKind.SCENE, value=names[index]))
-        imgui.text_colored(MUTED, SCENES[settings.scene].title)
-        if status.building:
-            imgui.text_colored(BUILDING_COLOR, status.building)
-        for color, text in ((ERROR_COLOR, status.error), (NOTE_COLOR, status.note)):
-            if text:
-                imgui.push_text_wrap_pos(self.width - 12 * self.ui_scale)
-                imgui.text_colored(color, text)
-                imgui.pop_text_wrap_pos()
+        _wrapped(MUTED, SCENES[settings.scene].title)
 
         if imgui.collapsing_header(f"{settings.scene} parameters", imgui.TreeNodeFlags_.default_open):
             actions += self._section(settings.scene, settings.params)
@@ -96,42 +122,57 @@ class Panel:
                 imgui.text_colored(MUTED, "drag the points in the view")
 
         if imgui.collapsing_header("display", imgui.TreeNodeFlags_.default_open):
-            facet = facet_choice(settings)
-            if facet is not None:
-                clicked, _ = imgui.checkbox("facet normals (F)", facet)
-                self._remember("display.facet_normals")
-                imgui.set_item_tooltip("Facet normals instead of smooth vertex normals")
-                if clicked:
-                    actions.append(Action(ActionKind.TOGGLE_FACET))
-            actions += self._section("display", settings.display, DisplayParams)
+            hidden = MESH_DISPLAY if SCENES[settings.scene].point_editing else ()
+            actions += self._section("display", settings.display, DisplayParams, hidden)
 
         if imgui.collapsing_header("camera"):
             actions += self._section("camera", settings.camera, CameraParams)
+        if imgui.collapsing_header("stats", imgui.TreeNodeFlags_.default_open):
+            fps = 1000.0 / status.frame_ms if status.frame_ms > 0 else 0.0
+            imgui.text(f"frame {status.frame_ms:.2f} ms  ({fps:.0f} fps)")
+            for key, value in status.stats.items():
+                imgui.text_wrapped(f"{key}: {value}")
+            _wrapped(MUTED, status.renderer)
+
+        if imgui.collapsing_header("help"):
+            if imgui.begin_table("help", 2, imgui.TableFlags_.sizing_fixed_fit):
+                for keys, what in HELP:
+                    imgui.table_next_row()
+                    imgui.table_next_column()
+                    imgui.text(keys)
+                    imgui.table_next_column()
+                    imgui.text_wrapped(what)
+                imgui.end_table()
+        imgui.pop_item_width()
+        imgui.end_child()
+        actions += self._footer(status)
+        imgui.end()
+        return actions
+
+    def _footer(self, status: Status) -> list[Action]:
+        """The buttons, then progress, errors, notes and the saved screenshot, wrapped, in a fixed
+        area at the bottom (it scrolls if a long error needs more than its lines)."""
+        actions = []
+        imgui.separator()
         if imgui.button("Reset camera (R)"):
             actions.append(Action(ActionKind.RESET_CAMERA))
         imgui.same_line()
         if imgui.button("Screenshot (S)"):
             actions.append(Action(ActionKind.SCREENSHOT))
         self._remember("screenshot")
-        if status.screenshot:
-            imgui.text_colored(MUTED, f"saved {status.screenshot}")
-
-        if imgui.collapsing_header("stats", imgui.TreeNodeFlags_.default_open):
-            fps = 1000.0 / status.frame_ms if status.frame_ms > 0 else 0.0
-            imgui.text(f"frame {status.frame_ms:.2f} ms  ({fps:.0f} fps)")
-            for key, value in status.stats.items():
-                imgui.text(f"{key}: {value}")
-            imgui.text_colored(MUTED, status.renderer)
-
-        if imgui.collapsing_header("help"):
-            for keys, what in HELP:
-                imgui.text(f"{keys:<20} {what}")
-        imgui.pop_item_width()
-        imgui.end()
+        imgui.begin_child("status", (0.0, 0.0))
+        lines = [(BUILDING_COLOR, status.building), (ERROR_COLOR, status.error), (NOTE_COLOR, status.note),
+                 (MUTED, f"saved {status.screenshot}" if status.screenshot else None)]
+        for color, text in lines:
+            if text:
+                _wrapped(color, text)
+        imgui.end_child()
+        self._remember("status")
         return actions
 
-    def _section(self, section: str, obj, cls: type | None = None) -> list[Action]:
-        all_specs = specs(cls or type(obj))
+    def _section(self, section: str, obj, cls: type | None = None, hidden: tuple[str, ...] = ()) -> list[Action]:
+        """The widgets of the parameters that apply (`hidden`: ones the scene has no use for)."""
+        all_specs = [s for s in specs(cls or type(obj)) if s.name not in hidden and s.applies(obj)]
         colors = [s for s in all_specs if s.type == Color]
         if len(colors) < 2:
             return self._widgets(section, obj, all_specs)
@@ -150,20 +191,39 @@ class Panel:
             # a scene may narrow an integer slider and label its value (subdivision: the level
             # stops at the face budget and shows the face count)
             hint = scene.slider(obj, spec.name) if scene is not None else None
+            label = f"{spec.label}##{section}.{spec.name}"
             if spec.is_list:
                 changed, new = _list_widget(spec, section, value)
+            elif spec.name == "normals" and spec.choices and "facet" in spec.choices:
+                # the one control of the facet / smooth choice; F toggles the same setting
+                changed, new = self._normals(section, spec, value)
             elif hint is not None and spec.type is int:
                 top, text = hint
-                changed, new = imgui.slider_int(f"{spec.name}##{section}", value, int(spec.min),
+                changed, new = imgui.slider_int(label, value, int(spec.min),
                                                 max(int(top), int(spec.min)), "%d  " + text.replace("%", "%%"))
             else:
-                changed, new = _widget(spec, f"{spec.name}##{section}", value)
+                changed, new = _widget(spec, label, value)
             self._remember(f"{section}.{spec.name}")
             if spec.help:
                 imgui.set_item_tooltip(spec.help)
             if changed and new != value:
                 actions.append(Action(ActionKind.SET, section, spec.name, new))
         return actions
+
+    def _normals(self, section: str, spec: ParamSpec, value: str) -> tuple[bool, str]:
+        """Radio buttons, one per choice, on one line; the facet one is also 'display.facet_normals'."""
+        imgui.begin_group()
+        imgui.align_text_to_frame_padding()
+        imgui.text(f"{spec.label} (F)")
+        new = value
+        for choice in spec.choices:
+            imgui.same_line()
+            if imgui.radio_button(f"{choice}##{section}.{spec.name}", value == choice):
+                new = choice
+            if choice == "facet":
+                self._remember("display.facet_normals")
+        imgui.end_group()
+        return new != value, new
 
     def _remember(self, key: str) -> None:
         lo, hi = imgui.get_item_rect_min(), imgui.get_item_rect_max()
@@ -172,7 +232,7 @@ class Panel:
 
 def _list_widget(spec: ParamSpec, section: str, value: tuple):
     """A collapsible list: one slider per number, or one x, y pair per point."""
-    opened = imgui.tree_node(f"{section}.{spec.name}", f"{spec.name} ({len(value)})")
+    opened = imgui.tree_node(f"{section}.{spec.name}", f"{spec.label} ({len(value)})")
     if not opened:
         return False, value
     changed, new = False, list(value)
@@ -207,5 +267,25 @@ def _widget(spec: ParamSpec, label: str, value):
         return imgui.slider_int(label, value, int(spec.min), int(spec.max))
     if spec.type is float:
         return imgui.slider_float(label, value, float(spec.min), float(spec.max), "%.3g")
-    imgui.text(f"{label.split('##')[0]}: {value}")
+    imgui.text_wrapped(f"{label.split('##')[0]}: {value}")
     return False, value
+
+
+def _wrapped(color: imgui.ImVec4, text: str) -> None:
+    imgui.push_style_color(imgui.Col_.text, color)
+    imgui.text_wrapped(text)
+    imgui.pop_style_color()
+
+
+def load_font() -> None:
+    """Make Roboto (with the symbols merged in) the current imgui context's font, once."""
+    fonts = imgui.get_io().fonts
+    if len(fonts.fonts):
+        return  # this context has its font (a panel made before, or someone else's choice)
+    paths = [os.path.join(FONT_DIR, name) for name in FONTS]
+    if not all(os.path.isfile(p) for p in paths):
+        return  # an imgui-bundle without its fonts: imgui's own (ASCII) font, rather than no window
+    fonts.add_font_from_file_ttf(paths[0], FONT_SIZE)
+    config = imgui.ImFontConfig()
+    config.merge_mode = True
+    fonts.add_font_from_file_ttf(paths[1], FONT_SIZE, config)

@@ -39,14 +39,17 @@ _HEX = re.compile(r"#[0-9a-fA-F]{6}")
 
 
 def param(default, *, min=None, max=None, step=None, choices=None, length=None, path=False, names=None,
-          help: str = ""):
+          help: str = "", label: str | None = None, visible_when: dict[str, Any] | None = None):
     """A dataclass field carrying the metadata the panel, CLI and validation need.
 
     `length` = (shortest, longest) for list types (Numbers, Points2D). `path=True`: a file path,
     which a settings file gives relative to its own folder; `names` are the plain names it takes
-    besides paths (built-in meshes), never read as paths."""
+    besides paths (built-in meshes), never read as paths. `label`: the words the panel shows
+    (default: the key with spaces for underscores). `visible_when` = {key: value or tuple of
+    values} over the same section: the parameter applies (and the panel shows it) only then."""
     meta = {"min": min, "max": max, "step": step, "choices": tuple(choices) if choices else None,
-            "length": length, "path": path, "names": tuple(names) if names else None, "help": help}
+            "length": length, "path": path, "names": tuple(names) if names else None, "help": help,
+            "label": label, "visible_when": dict(visible_when) if visible_when else None}
     if isinstance(default, (list, tuple)):
         default = tuple(tuple(v) if isinstance(v, (list, tuple)) else v for v in default)
     return field(default=default, metadata=meta)
@@ -65,10 +68,19 @@ class ParamSpec:
     length: tuple[int, int] | None = None
     path: bool = False
     names: tuple[str, ...] | None = None
+    label: str = ""
+    visible_when: dict[str, Any] | None = field(default=None, hash=False, compare=False)
 
     @property
     def is_list(self) -> bool:
         return self.type == Numbers or self.type == Points2D
+
+    def applies(self, obj: Any) -> bool:
+        """Whether this parameter does anything given the other values of its section `obj`."""
+        for key, wanted in (self.visible_when or {}).items():
+            if getattr(obj, key) not in (wanted if isinstance(wanted, tuple) else (wanted,)):
+                return False
+        return True
 
     def is_path(self, value: Any) -> bool:
         """Whether `value` of this parameter names a file (not a built-in name, not empty)."""
@@ -117,7 +129,13 @@ class ParamSpec:
                 value = t
         except ValueError:  # also Python's refusal of integers over 4300 digits
             raise SettingsError(f"{where}: {shown(text)} is not valid; expected {self.describe_valid()}") from None
-        return self.check(value, where)
+        try:
+            return self.check(value, where)
+        except SettingsError:
+            if isinstance(value, str):  # the text itself (a path's own message stays)
+                raise
+            # the text as typed, not the Python value it was parsed into
+            raise SettingsError(f"{where}: {shown(text)} is not valid; expected {self.describe_valid()}") from None
 
     def _items(self, text: str, sep: str) -> list[str]:
         """`text` split at `sep`, refused before splitting when it has more items than allowed."""
@@ -185,6 +203,9 @@ class ParamSpec:
 
 
 def _fmt(x: float) -> str:
+    """A bound as people type it: integers whole (2147483647, not 2.14748e+09), floats short."""
+    if isinstance(x, int) and not isinstance(x, bool):
+        return str(x)
     return f"{x:g}"
 
 
@@ -289,7 +310,8 @@ def specs(cls: type) -> tuple[ParamSpec, ...]:
         m = f.metadata
         out.append(ParamSpec(f.name, hints[f.name], default, m.get("min"), m.get("max"), m.get("step"),
                              m.get("choices"), m.get("help", ""), m.get("length"), m.get("path", False),
-                             m.get("names")))
+                             m.get("names"), m.get("label") or f.name.replace("_", " "),
+                             m.get("visible_when")))
     return tuple(out)
 
 
@@ -297,8 +319,17 @@ def spec_of(cls: type, key: str, section: str) -> ParamSpec:
     for s in specs(cls):
         if s.name == key:
             return s
-    valid = listed([s.name for s in specs(cls)], key)
-    raise SettingsError(f"unknown key {section}.{shown(key)}; valid keys: {valid}")
+    names = [s.name for s in specs(cls)]
+    raise SettingsError(f"unknown key {section}.{shown(key)}; {did_you_mean(key, names, section + '.')}"
+                        f"valid keys: {listed(names, key)}")
+
+
+def did_you_mean(given: Any, names: list[str], prefix: str = "") -> str:
+    """"did you mean X? " for the name closest to a mistyped one, or "" when none is close."""
+    if not isinstance(given, str):
+        return ""
+    close = difflib.get_close_matches(given[:64], names, n=1, cutoff=0.6)
+    return f"did you mean {prefix}{close[0]}? " if close else ""
 
 
 def _jsonable(v):

@@ -41,6 +41,26 @@ class Status:
     building: str | None = None  # a scene build in progress on the worker thread
 
 
+class FrameClock:
+    """The frame time the panel shows: that of the last frame that really rendered the view.
+    A frame that only re-shows the cached still image (progressive.py) costs next to nothing and
+    says nothing about the scene, so it leaves the time as it was; the refined (MSAA) render of
+    the still image counts as it is, the single-sampled frames while the view moves smoothed."""
+
+    def __init__(self) -> None:
+        self.ms = 0.0
+
+    def tick(self, dt_s: float, rendered: str) -> float:
+        """`dt_s`: the time since the last frame began, spent on that frame, whose view pass was
+        `rendered` ("fast", "refine", "cached" or "" when nothing was drawn)."""
+        ms = dt_s * 1e3
+        if rendered == "refine" or (rendered == "fast" and self.ms == 0):
+            self.ms = ms
+        elif rendered == "fast":
+            self.ms = 0.9 * self.ms + 0.1 * ms
+        return self.ms
+
+
 @dataclass(frozen=True)
 class BuildRequest:
     key: tuple  # (scene name, params): what the builder builds
@@ -68,6 +88,8 @@ class Session:
         self.screenshot_requested = False
         self.scene_params = {name: cls.Params() for name, cls in SCENES.items()}
         self.scene_params[settings.scene] = settings.params
+        # each scene keeps its own camera; one not shown yet starts framed on its content
+        self.scene_cameras: dict[str, CameraParams] = {settings.scene: settings.camera}
         self.settings = settings
         self._clock = clock
         self._rng = rng
@@ -141,7 +163,9 @@ class Session:
             self.status.error = str(exc)
             return
         self.scene_params[self.settings.scene] = self.settings.params
-        self.settings = dataclasses.replace(self.settings, scene=name, params=self.scene_params[name])
+        self.scene_cameras[self.settings.scene] = self.settings.camera
+        self.settings = dataclasses.replace(self.settings, scene=name, params=self.scene_params[name],
+                                            camera=self.scene_cameras.get(name, CameraParams()))
         self._failed = None
         self.status.error = None
 
@@ -172,12 +196,21 @@ class Session:
         self._rng = self._rng or np.random.default_rng()
         self.set_value(self.settings.scene, "seed", int(self._rng.integers(spec.min, spec.max + 1)))
 
+    @staticmethod
+    def escape(*, popup_open: bool, dragging: bool) -> str:
+        """What Esc does: "close_popup" (a combo, a text edit), else "cancel_drag" (the camera or
+        the point goes back to where the drag began), else "quit"."""
+        if popup_open:
+            return "close_popup"
+        return "cancel_drag" if dragging else "quit"
+
     def reset_camera(self) -> None:
         self.set_camera(CameraParams())
 
     def set_camera(self, camera: CameraParams) -> None:
         """A camera from the mouse (orbit, pan, zoom, re-frame: already within range)."""
         self.settings = dataclasses.replace(self.settings, camera=camera)
+        self.scene_cameras[self.settings.scene] = camera
 
     def open_files(self, paths) -> None:
         """Files dropped on the window: the first .obj becomes the subdivision scene's mesh."""
@@ -241,7 +274,10 @@ class Session:
         self._failed = self.key
         if self._good is not None:
             scene, params = self._good
-            self.settings = dataclasses.replace(self.settings, scene=scene, params=params)
+            if scene != self.settings.scene:  # back to that scene's own camera
+                self.scene_cameras[self.settings.scene] = self.settings.camera
+            camera = self.scene_cameras.get(scene, self.settings.camera)
+            self.settings = dataclasses.replace(self.settings, scene=scene, params=params, camera=camera)
             self.scene_params[scene] = params
 
     # -- screenshots ---------------------------------------------------------------------

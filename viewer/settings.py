@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any, Callable
 
 from viewer.errors import SettingsError
-from viewer.params import Color, from_dict, param, shown, spec_of, specs, to_dict
+from viewer.params import Color, did_you_mean, from_dict, param, shown, spec_of, specs, to_dict
 
 FORMAT_VERSION = 1
 MAX_SETTINGS_BYTES = 1 << 20  # a settings file is a few kB; more is not one (and /dev/zero never ends)
@@ -88,8 +88,9 @@ class Settings:
             return self.params
         if name in SHARED:
             return getattr(self, name)
-        valid = ", ".join((self.scene, *SHARED))
-        raise SettingsError(f"unknown section {shown(name)} for scene {self.scene!r}; valid sections: {valid}")
+        valid = (self.scene, *SHARED)
+        raise SettingsError(f"unknown section {shown(name)} for scene {self.scene!r}; "
+                            f"{did_you_mean(name, list(valid))}valid sections: {', '.join(valid)}")
 
     def with_values(self, section: str, **values) -> "Settings":
         """A copy with some keys of one section replaced (values validated)."""
@@ -218,7 +219,8 @@ def _scene(name: str):
     from viewer.scenes import SCENES
 
     if name not in SCENES:
-        raise SettingsError(f"unknown scene {shown(name)}; valid scenes: {', '.join(SCENES)}")
+        raise SettingsError(f"unknown scene {shown(name)}; {did_you_mean(name, list(SCENES))}"
+                            f"valid scenes: {', '.join(SCENES)}")
     return SCENES[name]
 
 

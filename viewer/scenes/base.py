@@ -7,6 +7,8 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from geometry.bounds import enclosing_sphere
+
 MODES = ("triangles", "triangle_strip", "triangle_fan")
 
 
@@ -120,10 +122,15 @@ class SceneGeometry:
         return np.maximum((points.max(axis=0) - points.min(axis=0)) / 2, 1e-6)
 
     def bounding_sphere(self) -> tuple[np.ndarray, float]:
+        """The sphere the 3D camera frames: near-smallest around the framed points (a box's
+        centre sits far off a tetrahedron's middle); 2D scenes keep the box's centre, which
+        their view fits."""
         points = self.framed_points()
-        lo, hi = points.min(axis=0), points.max(axis=0)
-        center = (lo + hi) / 2
-        radius = float(np.sqrt(((points - center) ** 2).sum(axis=1).max()))
+        if self.view_2d:
+            center = (points.min(axis=0) + points.max(axis=0)) / 2
+            radius = float(np.sqrt(((points - center) ** 2).sum(axis=1).max()))
+        else:
+            center, radius = enclosing_sphere(points)
         return center, max(radius, 1e-6)
 
 

@@ -36,17 +36,20 @@ class CurveParams:
     points: Points2D = param(DEFAULT_POINTS, min=-100.0, max=100.0, length=(1, 64),
                              help="Control points (drag them in the window); piecewise: 3k + 1 of them")
     weights: Numbers = param((), min=0.0, max=100.0, length=(0, 64),
-                             help="Rational: one weight per point (empty: all 1; 0 puts a point at infinity)")
+                             help="Rational: one weight per point (empty: all 1; 0 puts a point at infinity)",
+                             visible_when={"kind": "rational"})
     preset: str = param("custom", choices=PRESETS,
                         help="Rational presets: the course's semicircle (a point at infinity), the full circle "
-                             "as four 90° arcs, or as two semicircles")
-    continuity: str = param("C1", choices=("C0", "G1", "C1"), help="Piecewise: the condition at every joint")
+                             "as four 90° arcs, or as two semicircles", visible_when={"kind": "rational"})
+    continuity: str = param("C1", choices=("C0", "G1", "C1"), help="Piecewise: the condition at every joint",
+                            visible_when={"kind": "piecewise"})
     t: float = param(0.5, min=0.0, max=1.0, step=0.01, help="Parameter of the de Casteljau construction")
     samples: int = param(64, min=1, max=256, step=1, help="Points the GPU evaluates; few show the polyline")
     construction: bool = param(True, help="Draw the de Casteljau construction at t")
-    control_polygon: bool = param(True, help="Draw the control polygon")
+    control_polygon: bool = param(True, help="Draw the control polygon",
+                                  label="control polygon")
     hull: bool = param(False, help="Draw the convex hull of the control points")
-    sample_points: bool = param(False, help="Mark the evaluated samples")
+    sample_points: bool = param(False, help="Mark the evaluated samples", label="sample points")
 
 
 def _h(points: np.ndarray, weights: np.ndarray | None = None) -> np.ndarray:

@@ -33,10 +33,11 @@ class BicubicParams:
     """What both patch scenes share, and all that patch_geometry reads; a scene's own fields
     (and its own defaults) come in a subclass."""
 
-    tess_level: int = param(8, min=1, max=64, step=1, help="Tessellation level: each patch becomes 2 L^2 triangles")
+    tess_level: int = param(8, min=1, max=64, step=1, help="Tessellation level: each patch becomes 2 L^2 triangles",
+                          label="tessellation")
     evaluation: str = param("gpu", **EVALUATION)
     normals: str = param("vertex", **NORMALS)
-    control_net: bool = param(False, help="Show the 4x4 control nets")
+    control_net: bool = param(False, help="Show the 4x4 control nets", label="control nets")
     isolines: int = param(0, min=0, max=16, step=1, help="Isoparametric lines per patch and direction (0: none)")
 
 
@@ -110,8 +111,9 @@ def _wave() -> tuple[float, ...]:
 
 @dataclass(frozen=True)
 class PatchParams(BicubicParams):
-    tess_level: int = param(16, min=1, max=64, step=1, help="Tessellation level: the patch becomes 2 L^2 triangles")
-    control_net: bool = param(True, help="Show the 4x4 control net")
+    tess_level: int = param(16, min=1, max=64, step=1, help="Tessellation level: the patch becomes 2 L^2 triangles",
+                          label="tessellation")
+    control_net: bool = param(True, help="Show the 4x4 control net", label="control net")
     isolines: int = param(6, min=0, max=16, step=1, help="Isoparametric lines per direction (0: none)")
     heights: Numbers = param(_wave(), min=-3.0, max=3.0, length=(16, 16),
                              help="z of the 16 control points, row by row (x, y on a regular grid)")

@@ -16,9 +16,12 @@ SHAPES = ("tetrahedron", "cube", "octahedron", "icosahedron", "icosphere", "grid
 class ShapesParams:
     shape: str = param("cube", choices=SHAPES, help="Which primitive to show")
     normals: str = param("facet", choices=("facet", "vertex"), help="Facet normals (vertices split per face) or averaged vertex normals")
-    weighting: str = param("angle", choices=("uniform", "area", "angle"), help="How face normals are weighted into vertex normals")
-    icosphere_level: int = param(2, min=0, max=6, step=1, help="Icosphere: times the icosahedron is split 1->4 and projected")
-    grid_size: int = param(8, min=1, max=256, step=1, help="Grid: quads per side")
+    weighting: str = param("angle", choices=("uniform", "area", "angle"), help="How face normals are weighted into vertex normals",
+                           visible_when={"normals": "vertex"})
+    icosphere_level: int = param(2, min=0, max=6, step=1, help="Icosphere: times the icosahedron is split 1->4 and projected",
+                                label="icosphere level", visible_when={"shape": "icosphere"})
+    grid_size: int = param(8, min=1, max=256, step=1, help="Grid: quads per side",
+                          label="grid size", visible_when={"shape": "grid"})
 
 
 class ShapesScene(Scene):

@@ -17,7 +17,8 @@ class SphereParams:
     longitudes: int = param(24, min=3, max=512, step=1, help="N: points on each latitude circle")
     layout: str = param("strips", choices=("strips", "list"), help="Index buffers: one strip per band + a fan per pole, or one triangle list")
     normals: str = param("exact", choices=("exact", "vertex", "facet"), help="Exact sphere normals, averaged vertex normals, or facet normals")
-    weighting: str = param("area", choices=("uniform", "area", "angle"), help="Face-normal weighting for vertex normals")
+    weighting: str = param("area", choices=("uniform", "area", "angle"), help="Face-normal weighting for vertex normals",
+                           visible_when={"normals": "vertex"})
 
 
 class SphereScene(Scene):

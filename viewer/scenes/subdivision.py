@@ -32,6 +32,16 @@ ASSETS = {
     "bob": "bob/bob_tri.obj",
     "blub": "blub/blub_triangulated.obj",
 }
+ASSET_UP = {
+    "bunny": "y",
+    "spot_cage": "y",
+    "spot": "y",
+    "suzanne": "z",  # a Blender export in Blender's own axes: its face looks along -y, its top is +z
+    "bob": "y",
+    "blub": "y",
+}
+"""The up axis each shipped mesh was written with (assets/PROVENANCE.md); `subdivision.up` is for
+other OBJ files, so a built-in mesh always stands upright."""
 BUILT_IN = ("cube", "tetrahedron", "octahedron", "icosahedron", *ASSETS)
 CAGE_COLOR = (0.85, 0.25, 0.15)
 EDGE_COLOR = (0.10, 0.10, 0.12)
@@ -64,6 +74,7 @@ def base_mesh(name: str, stamp: float = 0.0, up: str = "y", orient: bool = False
     """The base mesh by name or path (stamp: the file's mtime, so an edited file is read again).
     OBJ files with y up are turned to z up by a rotation of 90° about x (orientation kept);
     with `orient` its faces are flipped to agree with their neighbours (closed parts outward)."""
+    up = up_axis(name, up)
     if orient:
         return orient_consistently(base_mesh(name, stamp, up))[0]
     if name == "cube":
@@ -81,6 +92,11 @@ def base_mesh(name: str, stamp: float = 0.0, up: str = "y", orient: bool = False
     if up == "y":
         mesh = PolyMesh(_z_up(mesh.positions), mesh.face_indices, mesh.face_sizes)
     return mesh
+
+
+def up_axis(name: str, up: str) -> str:
+    """The up axis a mesh is read with: a shipped mesh's own, else `up` (subdivision.up)."""
+    return ASSET_UP.get(name, up)
 
 
 def _z_up(v: np.ndarray) -> np.ndarray:
@@ -107,7 +123,7 @@ def file_normals_geometry(name: str, p) -> tuple[np.ndarray, np.ndarray, np.ndar
     positions = obj.positions[obj.face_vertices[corners]].reshape(-1, 3)
     normals = obj.normals[vn].reshape(-1, 3)
     normals = normals / np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-30)
-    if p.up == "y":
+    if up_axis(name, p.up) == "y":
         positions, normals = _z_up(positions), _z_up(normals)
     return positions, np.arange(len(positions)).reshape(-1, 3), normals
 

@@ -25,16 +25,21 @@ class TerrainParams:
     size: int = param(7, min=T.SIZE_EXP.lo, max=T.SIZE_EXP.hi, step=1, help="n: a (2^n + 1)^2 grid")
     roughness: float = param(0.7, min=0.0, max=1.5, step=0.01,
                              help="H: each octave / level is 2^-H as tall (lower H: rougher)")
-    octaves: int = param(6, min=1, max=12, step=1, help="fBm / ridged: noise octaves summed")
+    octaves: int = param(6, min=1, max=12, step=1, help="fBm / ridged: noise octaves summed",
+                         visible_when={"algorithm": ("fbm", "ridged")})
     lacunarity: float = param(2.0, min=T.LACUNARITY.lo, max=T.LACUNARITY.hi, step=0.05,
-                              help="fBm / ridged: frequency ratio between octaves")
-    frequency: float = param(2.0, min=0.25, max=16.0, step=0.25, help="fBm / ridged: lattice cells of the first octave")
+                              help="fBm / ridged: frequency ratio between octaves",
+                              visible_when={"algorithm": ("fbm", "ridged")})
+    frequency: float = param(2.0, min=0.25, max=16.0, step=0.25, help="fBm / ridged: lattice cells of the first octave",
+                             visible_when={"algorithm": ("fbm", "ridged")})
     ridge_offset: float = param(1.0, min=T.RIDGE_OFFSET.lo, max=T.RIDGE_OFFSET.hi, step=0.01,
-                                help="Ridged: offset before folding (Musgrave)")
+                                help="Ridged: offset before folding (Musgrave)",
+                                label="ridge offset", visible_when={"algorithm": "ridged"})
     seed: int = param(1, min=0, max=2**31 - 1, step=1, help="Random seed: same seed, same terrain")
     height: float = param(0.3, min=0.0, max=2.0, step=0.01, help="Height of the highest point (the tile is 2 wide)")
     water: bool = param(True, help="Show a flat water plane")
-    water_level: float = param(-0.15, min=-1.0, max=1.0, step=0.01, help="Water level, as a fraction of the height")
+    water_level: float = param(-0.15, min=-1.0, max=1.0, step=0.01, help="Water level, as a fraction of the height",
+                                label="water level", visible_when={"water": True})
     layout: str = param("list", choices=("list", "strips"), help="One triangle list, or one strip per grid row")
     normals: str = param("vertex", choices=("vertex", "facet"),
                          help="Central-difference vertex normals, or facet normals (shader derivatives)")
