@@ -3,12 +3,15 @@ window alive but is not swallowed (the full traceback on stderr, the error in th
 
 from __future__ import annotations
 
+import re
+import threading
 import time
 
 import pytest
 
 from geometry.errors import GeometryError
 from viewer.builder import BuildFailed, SceneBuilder
+from viewer.scenes.base import report_progress
 from viewer.scenes.sphere import SphereScene
 from viewer.settings import Settings
 
@@ -116,3 +119,61 @@ def test_a_scene_with_nothing_to_draw_uploads_and_draws_nothing(builder, offscre
         np.eye(3), np.ones((3, 3)), [Draw("triangles", []), Draw("triangles", [0, 1, 2])]))
     mesh = build(builder, key(latitudes=12))
     assert len(mesh.ranges) == 1 and mesh.stats["triangles"] == 1
+
+
+def test_a_slow_build_shows_the_levels_it_has_done(builder, monkeypatch):
+    """A scene reporting its way (report_progress) shows "level 3 of 5" and the fraction done."""
+    reached = [threading.Event() for _ in range(3)]
+    go = [threading.Event() for _ in range(3)]
+    real = SphereScene.build
+
+    def by_levels(self, params):
+        for step, done in enumerate((0, 2, 5)):
+            report_progress(done, 5)
+            reached[step].set()
+            assert go[step].wait(10)
+        return real(self, params)
+
+    monkeypatch.setattr(SphereScene, "build", by_levels)
+    k = key(latitudes=9)
+
+    def status_after(step):
+        assert reached[step].wait(10)
+        assert builder.mesh(k) is None
+        return builder.status, builder.progress
+
+    builder.mesh(k)  # starts the build
+    status, progress = status_after(0)
+    assert re.fullmatch(r"building sphere: level 1 of 5 \.\.\. \d+\.\d s", status) and progress == 0.0
+    go[0].set()
+    status, progress = status_after(1)
+    assert status.startswith("building sphere: level 3 of 5 ... ") and progress == pytest.approx(0.4)
+    go[1].set()
+    status, progress = status_after(2)
+    assert status.startswith("building sphere: 5 levels done, finishing ... ") and progress == 1.0
+    go[2].set()
+    assert build(builder, k) is not None
+    assert builder.status is None and builder.progress is None
+
+
+def test_progress_outside_the_builder_is_a_no_op():
+    report_progress(1, 2)  # the CLI and the tests build scenes with nobody listening
+    assert SphereScene().build(key(latitudes=5)[1]).n_triangles > 0
+
+
+def test_a_build_without_reports_shows_its_elapsed_time(builder, monkeypatch):
+    started, go = threading.Event(), threading.Event()
+    real = SphereScene.build
+
+    def slow(self, params):
+        started.set()
+        assert go.wait(10)
+        return real(self, params)
+
+    monkeypatch.setattr(SphereScene, "build", slow)
+    k = key(latitudes=11)
+    builder.mesh(k)
+    assert started.wait(10) and builder.mesh(k) is None
+    assert re.fullmatch(r"building sphere \.\.\. \d+\.\d s", builder.status) and builder.progress is None
+    go.set()
+    assert build(builder, k) is not None

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
 from imgui_bundle import imgui
@@ -303,3 +305,100 @@ def test_popups_are_opaque_and_slider_grabs_let_the_value_show(gui):
     style = imgui.get_style()
     assert style.color_(imgui.Col_.popup_bg).w == 1.0
     assert style.color_(imgui.Col_.slider_grab).w < 0.7
+
+
+# -- choosing the subdivision mesh and a scene's preset (issue 11, item 1) --
+
+SUBDIVISION = Settings.default("subdivision")
+
+
+def _middle(panel: Panel, key: str) -> tuple[float, float]:
+    (x0, y0), (x1, y1) = panel.item_rects[key]
+    return x0 + 8, (y0 + y1) / 2
+
+
+def test_the_mesh_chooser_lists_the_built_ins_and_recent_files(gui):
+    """subdivision.mesh is a combo (not static text): the built-in meshes and shipped assets, then
+    the recently opened files, most recent first; choosing one sets the parameter."""
+    from viewer.scenes.subdivision import BUILT_IN
+
+    status = Status(stats=STATUS.stats, renderer="test renderer",
+                    recent_files=["/data/meshes/horse.obj", "/data/old/cow.obj"])
+    _, panel, _ = draw_panel(gui, SUBDIVISION, status)
+    assert "subdivision.mesh" in panel.item_rects and "subdivision.mesh=cube" not in panel.item_rects  # closed
+    assert _click(panel, SUBDIVISION, *_middle(panel, "subdivision.mesh"), status) == []  # opens it
+    listed = {k for k in panel.item_rects if k.startswith("subdivision.mesh=")}
+    assert listed == {f"subdivision.mesh={name}" for name in BUILT_IN}
+    assert {"subdivision.mesh.recent0", "subdivision.mesh.recent1"} <= set(panel.item_rects)
+    (_, last_built_in), _ = panel.item_rects[f"subdivision.mesh={BUILT_IN[-1]}"]
+    assert panel.item_rects["subdivision.mesh.recent0"][0][1] > last_built_in  # below the built-ins
+    assert (_click(panel, SUBDIVISION, *_middle(panel, "subdivision.mesh.recent0"), status)
+            == [(ActionKind.SET, "subdivision", "mesh", "/data/meshes/horse.obj")])
+    _click(panel, SUBDIVISION, *_middle(panel, "subdivision.mesh"), status)
+    assert (_click(panel, SUBDIVISION, *_middle(panel, "subdivision.mesh=bunny"), status)
+            == [(ActionKind.SET, "subdivision", "mesh", "bunny")])
+
+
+def test_the_path_field_opens_a_typed_path_on_enter(gui, tmp_path):
+    _, panel, _ = draw_panel(gui, SUBDIVISION)
+    _click(panel, SUBDIVISION, *_middle(panel, "subdivision.mesh.path"))  # focus the field
+    io, got = imgui.get_io(), []
+    path = str(tmp_path / "m.obj")
+    for c in path:
+        io.add_input_character(ord(c))
+    for step in ("type", "enter down", "enter up", "after"):
+        if step.startswith("enter"):
+            io.add_key_event(imgui.Key.enter, step == "enter down")
+        io.delta_time = 1 / 60
+        imgui.new_frame()
+        got += panel.draw(SUBDIVISION, STATUS, float(SIZE[1]))
+        imgui.render()
+        if step == "type":
+            assert got == []  # typing alone opens nothing
+    assert [(a.kind, a.section, a.key, a.value) for a in got] == [(ActionKind.SET, "subdivision", "mesh", path)]
+    assert panel.path_text["subdivision.mesh"] == ""  # emptied for the next one
+
+
+def test_the_preset_combo_offers_the_scenes_presets(gui):
+    from viewer.scenes.subdivision import SubdivisionScene
+
+    _, panel, _ = draw_panel(gui, SUBDIVISION)
+    _click(panel, SUBDIVISION, *_middle(panel, "subdivision.preset"))
+    listed = {k.split("=", 1)[1] for k in panel.item_rects if k.startswith("subdivision.preset=")}
+    assert listed == set(SubdivisionScene.presets) and "bunny-loop" in listed
+    assert (_click(panel, SUBDIVISION, *_middle(panel, "subdivision.preset=bunny-loop"))
+            == [(ActionKind.PRESET, "", "", "bunny-loop")])
+
+
+def test_open_shows_a_file_dialog_only_where_there_is_one(gui, tmp_path, monkeypatch):
+    """Linux: portable-file-dialogs runs zenity (or kdialog...). Without one the button is hidden;
+    with one (a stand-in zenity that answers a path) its answer sets the mesh, and no frame waits."""
+    import time
+
+    import viewer.panel
+
+    monkeypatch.setattr(viewer.panel.shutil, "which", lambda tool: None)
+    if viewer.panel.sys.platform.startswith("linux"):
+        _, panel, _ = draw_panel(gui, SUBDIVISION)
+        assert "subdivision.mesh.open" not in panel.item_rects and "subdivision.mesh.path" in panel.item_rects
+        monkeypatch.undo()
+        chosen = tmp_path / "chosen.obj"
+        zenity = tmp_path / "zenity"
+        zenity.write_text(f"#!/bin/sh\nsleep 0.3\necho {chosen}\n")
+        zenity.chmod(0o755)
+        monkeypatch.setenv("PATH", f"{tmp_path}{os.pathsep}{os.environ['PATH']}")
+    _, panel, _ = draw_panel(gui, SUBDIVISION)
+    assert "subdivision.mesh.open" in panel.item_rects
+    if not viewer.panel.sys.platform.startswith("linux"):
+        return  # a real dialog would open: not in a test
+    got = _click(panel, SUBDIVISION, *_middle(panel, "subdivision.mesh.open"))
+    deadline, longest = time.monotonic() + 10, 0.0
+    while not got and time.monotonic() < deadline:
+        t0 = time.perf_counter()
+        imgui.new_frame()
+        got += [(a.kind, a.section, a.key, a.value) for a in panel.draw(SUBDIVISION, STATUS, float(SIZE[1]))]
+        imgui.render()
+        longest = max(longest, time.perf_counter() - t0)
+        time.sleep(0.02)
+    assert got == [(ActionKind.SET, "subdivision", "mesh", str(chosen))]
+    assert longest < 0.1  # the frames went on while the dialog was open

@@ -292,3 +292,50 @@ def test_the_frame_time_is_the_last_real_renders_not_the_still_images():
     for _ in range(50):  # re-showing the cached image (21 ms of blit and swap) changes nothing
         assert clock.tick(0.021, "cached") == pytest.approx(480.0)
     assert clock.tick(0.5, "") == pytest.approx(480.0)  # nothing drawn (no scene yet)
+
+
+def test_files_that_opened_are_the_recent_files_most_recent_first(tmp_path):
+    """The mesh chooser's recent files: a file enters once its full build is on screen (a path
+    that fails to open never does), most recent first, each once, at most RECENT_FILES."""
+    from viewer.session import RECENT_FILES
+
+    s = session("subdivision", clock=Clock())
+    s.built(s.build_request())
+    assert s.status.recent_files == []  # built-in names are not files
+    paths = [str(tmp_path / f"m{i}.obj") for i in range(RECENT_FILES + 2)]
+    for p in paths:
+        s.set_value("subdivision", "mesh", p)
+        s._clock.t += 1.0
+        s.built(s.build_request())
+    assert s.status.recent_files == paths[::-1][:RECENT_FILES]
+    s.set_value("subdivision", "mesh", paths[5])
+    s._clock.t += 1.0
+    s.built(s.build_request())
+    assert s.status.recent_files[0] == paths[5] and s.status.recent_files.count(paths[5]) == 1
+    s.set_value("subdivision", "mesh", str(tmp_path / "broken.obj"))
+    s.build_failed("no faces in broken.obj")
+    assert str(tmp_path / "broken.obj") not in s.status.recent_files
+
+
+def test_a_preset_applies_as_the_gallery_shows_it():
+    """The panel's preset combo: the scene's defaults with the preset's values; display keys the
+    scene's presets set go back to their defaults unless this one sets them; the camera stays."""
+    from viewer.scenes.subdivision import SubdivisionScene
+
+    s = session("subdivision")
+    s.set_value("subdivision", "orient", True)
+    s.set_camera(CameraParams(azimuth=33.0))
+    s.apply(Action(ActionKind.PRESET, value="bunny-loop"))
+    assert s.settings.params == Settings.preset("subdivision", "bunny-loop").params
+    assert s.settings.params.mesh == "bunny" and s.settings.params.orient is False
+    assert s.settings.camera.azimuth == 33.0 and s.build_request() is not None
+    assert "bunny-loop" in SubdivisionScene.presets and s.status.error is None
+
+    s = session("sphere")
+    s.apply(Action(ActionKind.PRESET, value="wireframe"))
+    assert s.settings.display.wireframe is True
+    s.apply(Action(ActionKind.PRESET, value="facet"))
+    assert s.settings.params.normals == "facet" and s.settings.display.wireframe is False
+    before = s.settings
+    s.apply(Action(ActionKind.PRESET, value="no-such-preset"))
+    assert s.settings == before and "no preset" in s.status.error and "wireframe" in s.status.error

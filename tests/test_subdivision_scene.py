@@ -42,14 +42,41 @@ def test_obj_path_and_errors(tmp_path):
     obj.write_text("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n")
     g = build(mesh=str(obj), scheme="catmull-clark", level=1, up="z")
     assert g.info["level 1 V/E/F"].endswith("/ 4") and g.info["boundary loops"] == 1
-    with pytest.raises(GeometryError, match="loop.*quad|face"):
-        build(mesh=str(obj), scheme="loop", level=1)  # a triangle scheme refuses polygons, naming one
+    g = build(mesh=str(obj), scheme="loop", level=1, up="z")  # a triangle scheme triangulates it
+    assert g.info["base triangulated"] == "1 quad → 2 triangles for loop"
     bad = tmp_path / "bad.obj"
     bad.write_text("v 0 0 0\nv 1 0 0\nf 1 2 9\n")
     with pytest.raises(GeometryError, match=r"bad.obj.*3"):
         build(mesh=str(bad), level=1)
     with pytest.raises(GeometryError, match="not a built-in mesh"):
         build(mesh="teapot.stl")
+
+
+@pytest.mark.parametrize("scheme", ["loop", "butterfly", "sqrt3"])
+def test_a_triangle_scheme_triangulates_a_polygon_mesh_and_says_so(scheme):
+    """The default quad cube with a triangle scheme: its 6 quads become 12 triangles (ear clipping),
+    the stats say so, and the counts, the prediction and the cage follow the triangles."""
+    g = build(mesh="cube", scheme=scheme, level=1, cage=True)
+    assert g.info["base triangulated"] == f"6 quads → 12 triangles for {scheme}"
+    assert g.info["base V/E/F"].startswith("8 / 12 / 6")  # the checks stay those of the mesh as given
+    per = 3 if scheme == "sqrt3" else 4
+    assert g.info["level 1 V/E/F"].endswith(f"/ {12 * per}")
+    assert g.info["level 2 would be"] == f"{12 * per * per:,} faces"
+    assert g.n_triangles == 12 * per
+    assert len(g.lines[0].positions) == 2 * 18  # the cage: the 12 triangles' 18 edges
+    # a triangle mesh, or a scheme that takes polygons, has nothing to triangulate
+    assert "base triangulated" not in build(mesh="octahedron", scheme=scheme, level=1).info
+    for other in ("catmull-clark", "midpoint"):
+        assert "base triangulated" not in build(mesh="cube", scheme=other, level=1).info
+
+
+def test_triangulation_names_each_kind_of_polygon(tmp_path):
+    obj = tmp_path / "mixed.obj"  # a pentagon, a quad and a triangle in the plane, sharing edges
+    obj.write_text("v 0 0 0\nv 1 0 0\nv 1.5 1 0\nv 0.5 1.8 0\nv -0.5 1 0\nv 0 -1 0\nv 1 -1 0\nv 2 0 0\n"
+                   "f 1 2 3 4 5\nf 6 7 2 1\nf 2 8 3\n")
+    g = build(mesh=str(obj), scheme="loop", level=1, up="z")
+    assert g.info["base triangulated"] == "1 quad, 1 pentagon (and 1 triangle) → 6 triangles for loop"
+    assert g.info["level 1 V/E/F"].endswith("/ 24")
 
 
 def test_levels_over_the_budget_are_refused_before_any_work():
@@ -262,3 +289,12 @@ def test_suzanne_looks_along_minus_y_with_her_top_up():
     assert abs(front[0]) < 1.0 and abs(top[0]) < 1.0  # the brow in front and the crown on top: on the midline
     # the front of the face (brow, nose) is in the upper half, the chin below
     assert front[2] > 0
+
+
+def test_a_build_reports_its_levels_to_the_builder():
+    from viewer.scenes.base import progress_to
+
+    seen = []
+    with progress_to(lambda done, total, unit="level": seen.append((done, total))):
+        build(mesh="icosahedron", scheme="loop", level=3)
+    assert seen == [(0, 3), (1, 3), (2, 3), (3, 3)]

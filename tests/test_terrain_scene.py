@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -51,3 +53,32 @@ def test_out_of_range_parameters_name_the_key():
         Settings.default("terrain").with_override("terrain.size=11")
     with pytest.raises(SettingsError, match=r"terrain.octaves"):
         Settings.default("terrain").with_override("terrain.octaves=-1")
+
+
+@pytest.mark.parametrize("algorithm", ["fbm", "ridged", "diamond-square", "square-square"])
+def test_the_preview_colours_a_vertex_as_the_full_grid_does(algorithm):
+    """The 129^2 preview keeps every 4th sample of the 513^2 grid: same place, same height, same
+    colour (from the full grid's height range and slopes, not its own smoother ones)."""
+    p = dataclasses.replace(Settings.default("terrain").params, algorithm=algorithm, size=9, water=False)
+    q = TerrainScene.preview(p)
+    assert q.size == 7 and q != p
+    full, preview = TerrainScene().build(p), TerrainScene().build(q)
+    assert preview.info["grid"] == "129 x 129"
+    shared = np.arange(513 * 513).reshape(513, 513)[::4, ::4].ravel()
+    assert np.array_equal(preview.positions, full.positions[shared])
+    assert np.array_equal(preview.colors, full.colors[shared])
+    # the histogram of the preview's colours is (nearly) the full grid's: no greener, snowier look
+    assert np.abs(preview.colors.mean(axis=0) - full.colors.mean(axis=0)).max() < 0.01
+
+
+def test_the_preview_colours_differ_from_its_own_coarse_slopes():
+    """What the test above guards against: a 129^2 grid of its own is greener (flatter)."""
+    p = dataclasses.replace(Settings.default("terrain").params, size=9, water=False)
+    own = TerrainScene().build(dataclasses.replace(p, size=7))
+    full = TerrainScene().build(p)
+    assert own.colors[:, 1].mean() > full.colors[:, 1].mean() + 0.01
+
+
+def test_small_grids_are_their_own_preview():
+    p = dataclasses.replace(Settings.default("terrain").params, size=7)
+    assert TerrainScene.preview(p) is p

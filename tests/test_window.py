@@ -127,6 +127,21 @@ def test_a_dropped_obj_opens_in_the_subdivision_scene(driven):
     assert "only .obj files" in r["drop_error"]
 
 
+def test_choosing_a_mesh_from_the_combo_changes_the_scene(driven):
+    """The mesh chooser in the real window: click the combo, click "octahedron" in its popup;
+    then a file opened before, from its recent files."""
+    _, r = driven
+    from viewer.scenes.subdivision import BUILT_IN
+
+    assert {f"subdivision.mesh={name}" for name in BUILT_IN} <= set(r["mesh_combo_lists"])
+    assert "subdivision.mesh.recent0" in r["mesh_combo_lists"]
+    assert r["mesh_after_combo"] == "octahedron"
+    assert r["mesh_combo_stats"].startswith("6 / 12 / 8")
+    assert r["mesh_combo_view_change"] > 0.01
+    assert r["recent_files"] and r["recent_files"][0].endswith(".obj")
+    assert r["mesh_after_recent"] == r["recent_files"][0]
+
+
 def test_a_slow_build_keeps_the_window_drawing_and_shows_progress(driven):
     _, r = driven
     assert r["slow_build_status"].startswith("building subdivision")

@@ -375,6 +375,23 @@ results["mesh_after_empty_obj"] = app.session.settings.params.mesh
 results["empty_obj_view_change"] = changed_fraction(view_of(app, good), view_of(app, failed))
 results["empty_obj_red_pixels"] = red_pixels(app, failed)
 
+# 12a. the mesh chooser: the combo lists the built-in meshes and the files opened before; choosing
+# one with the real pointer changes the scene
+before_combo = grab(app, "before-mesh-combo")
+click(app, "subdivision.mesh")  # opens the combo's popup
+results["mesh_combo_lists"] = sorted(k for k in app.panel.item_rects if k.startswith("subdivision.mesh"))
+click(app, "subdivision.mesh=octahedron")
+wait_for_build(app)
+after_combo = grab(app, "mesh-combo-octahedron")
+results["mesh_after_combo"] = app.session.settings.params.mesh
+results["mesh_combo_stats"] = app.mesh.stats.get("base V/E/F")
+results["mesh_combo_view_change"] = changed_fraction(view_of(app, before_combo), view_of(app, after_combo))
+results["recent_files"] = list(app.session.status.recent_files)
+click(app, "subdivision.mesh")
+click(app, "subdivision.mesh.recent0")
+wait_for_build(app)
+results["mesh_after_recent"] = app.session.settings.params.mesh
+
 # 12b. Esc closes an open combo first, then cancels a drag, and only then quits
 click(app, "subdivision.scheme")  # opens the combo's popup
 results["combo_open_before_esc"] = app._popup_open

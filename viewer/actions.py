@@ -19,6 +19,7 @@ class ActionKind(Enum):
     ADD_POINT = "add_point"
     REMOVE_POINT = "remove_point"
     TOGGLE_PANEL = "toggle_panel"
+    PRESET = "preset"  # value: the name of one of the current scene's presets
 
 
 @dataclass(frozen=True)

@@ -3,7 +3,9 @@
 Scene geometry is pure numpy, and numpy lets go of the GIL in its big loops, so a build runs on
 a worker thread while frames keep coming; the GPU upload (GpuMesh) stays on the GL thread. A
 frame waits SYNC_BUILD_S for a build, so quick ones show at once and a slow one (a high
-subdivision level) finishes in the background with its elapsed time in `status`.
+subdivision level) finishes in the background with its progress and elapsed time in `status`
+("building subdivision: level 3 of 5 ... 2.1 s"), from what the scene reports on its way
+(`viewer.scenes.base.report_progress`), and the fraction done in `progress`.
 
 Each build runs on its own daemon thread, not a pool's: a build stuck in a read that never ends
 (a FIFO, a dead network share) must not keep the window from closing, and a pool's workers are
@@ -26,6 +28,7 @@ import moderngl
 from viewer.errors import TesseraError
 from viewer.gpu import GpuMesh
 from viewer.scenes import get_scene
+from viewer.scenes.base import progress_to
 
 MESH_CACHE = 8  # built scenes kept on the GPU, so toggling back and forth is instant
 SYNC_BUILD_S = 0.03  # a frame waits this long for a build before letting it finish in the background
@@ -40,6 +43,23 @@ class _Job:
     key: tuple
     future: Future
     started: float
+    done: tuple[int, int, str] | None = None  # (done, total, unit) as the build last reported it
+
+    def report(self, done: int, total: int, unit: str) -> None:
+        self.done = (done, total, unit)  # one attribute store: the GL thread reads it whole
+
+    def status(self) -> str:
+        elapsed = f"{time.perf_counter() - self.started:.1f} s"
+        if self.done is None:
+            return f"building {self.key[0]} ... {elapsed}"
+        done, total, unit = self.done
+        step = f"{unit} {done + 1} of {total}" if done < total else f"{total} {unit}s done, finishing"
+        return f"building {self.key[0]}: {step} ... {elapsed}"
+
+    def fraction(self) -> float | None:
+        if self.done is None or self.done[1] <= 0:
+            return None
+        return min(max(self.done[0] / self.done[1], 0.0), 1.0)
 
 
 def _build(key: tuple):
@@ -47,15 +67,18 @@ def _build(key: tuple):
     return get_scene(key[0])().build(key[1])
 
 
-def _submit(key: tuple) -> Future:
-    """_build(key) on a daemon thread of its own; its result or exception in the future."""
+def _submit(key: tuple, report=None) -> Future:
+    """_build(key) on a daemon thread of its own; its result or exception in the future, its
+    report_progress calls to report(done, total, unit)."""
     future: Future = Future()
 
     def work():
         if not future.set_running_or_notify_cancel():
             return
         try:
-            future.set_result(_build(key))
+            with progress_to(report):
+                result = _build(key)
+            future.set_result(result)
         except BaseException as exc:  # handed to the GL thread, which reports it
             future.set_exception(exc)
 
@@ -68,7 +91,8 @@ class SceneBuilder:
         self.ctx = ctx
         self._meshes: OrderedDict[tuple, GpuMesh] = OrderedDict()
         self._job: _Job | None = None
-        self.status: str | None = None  # "building <scene> ... 1.2 s" while a build is pending
+        self.status: str | None = None  # "building <scene>: level 3 of 5 ... 1.2 s" while a build is pending
+        self.progress: float | None = None  # the pending build's fraction done, where it reports one
 
     @property
     def pending(self) -> bool:
@@ -88,11 +112,12 @@ class SceneBuilder:
         if job is None or job.key != key:
             if job is not None and not job.future.done():
                 return None  # one build at a time: this one starts when that one is done
-            job = self._job = _Job(key, _submit(key), time.perf_counter())
+            job = self._job = _Job(key, Future(), time.perf_counter())
+            job.future = _submit(key, job.report)
         try:
             geometry = job.future.result(timeout=SYNC_BUILD_S)
         except FutureTimeout:
-            self.status = f"building {key[0]} ... {time.perf_counter() - job.started:.1f} s"
+            self.status, self.progress = job.status(), job.fraction()
             return None
         except TesseraError as exc:
             self._done()
@@ -111,7 +136,7 @@ class SceneBuilder:
         return mesh
 
     def _done(self) -> None:
-        self._job, self.status = None, None
+        self._job, self.status, self.progress = None, None, None
 
     def release(self) -> None:
         """The GPU meshes; a build still running is left to finish (or not) on its own thread:

@@ -7,6 +7,10 @@ the session validates and applies them, so the panel never holds state the setti
 from __future__ import annotations
 
 import os
+import shutil
+import sys
+from functools import lru_cache
+from pathlib import Path
 
 import imgui_bundle
 from imgui_bundle import imgui
@@ -32,6 +36,16 @@ FONT_SIZE = 13.0
 MESH_DISPLAY = ("wireframe", "wire_width", "normal_vectors", "normal_length", "strip_colors")
 BACKGROUND = (0.18, 0.18, 0.19)
 LABEL_WIDTH = 112.0  # points kept right of each widget for its label
+
+DIALOG_TOOLS = ("zenity", "matedialog", "qarma", "kdialog")  # what portable-file-dialogs runs on Linux
+
+
+def file_dialog_available() -> bool:
+    """Whether an "Open..." button can show a native file dialog: always on Windows and macOS; on
+    Linux only with one of DIALOG_TOOLS installed (without one the button is hidden: no dialog
+    that never comes, and nothing that blocks the frame)."""
+    return sys.platform in ("win32", "darwin") or any(shutil.which(tool) for tool in DIALOG_TOOLS)
+
 
 HELP = (
     ("left drag", "orbit"),
@@ -73,6 +87,13 @@ class Panel:
         style.set_color_(imgui.Col_.window_bg, imgui.ImVec4(*BACKGROUND, 0.0))
         self.item_rects: dict[str, tuple[tuple[float, float], tuple[float, float]]] = {}
         """Screen rectangles of the widgets drawn last frame, by 'section.key' (tests click them)."""
+        self.path_text: dict[str, str] = {}
+        """What is typed in each path field ('section.key'), until Enter opens it: the text being
+        edited is the panel's, not a setting."""
+        self._recent: list[str] = []
+        self.can_open_dialog = file_dialog_available()
+        self._dialog = None  # the open file dialog (portable-file-dialogs runs it in its own process)
+        self._dialog_key = ""
 
     def clear_background(self, gui, framebuffer_size: tuple[int, int], framebuffer_scale: float = 1.0) -> None:
         """Fill the panel's column of the bound framebuffer with the panel color (`gui`: the
@@ -82,6 +103,7 @@ class Panel:
     def draw(self, settings: Settings, status: Status, height: float) -> list[Action]:
         actions: list[Action] = []
         self.item_rects = {}
+        self._recent = status.recent_files
         s = self.ui_scale
         imgui.set_next_window_pos((0.0, 0.0))
         # the height follows the window; the width is the user's (the right edge drags)
@@ -107,8 +129,9 @@ class Panel:
         _wrapped(MUTED, SCENES[settings.scene].title)
 
         if imgui.collapsing_header(f"{settings.scene} parameters", imgui.TreeNodeFlags_.default_open):
-            actions += self._section(settings.scene, settings.params)
             scene = SCENES[settings.scene]
+            actions += self._presets(settings)
+            actions += self._section(settings.scene, settings.params)
             if any(sp.name == "seed" for sp in specs(type(settings.params))):
                 if imgui.button("randomize seed"):
                     actions.append(Action(ActionKind.RANDOMIZE_SEED))
@@ -192,6 +215,11 @@ class Panel:
             # stops at the face budget and shows the face count)
             hint = scene.slider(obj, spec.name) if scene is not None else None
             label = f"{spec.label}##{section}.{spec.name}"
+            if spec.path and spec.names:  # remembers its own rectangles and tooltips
+                changed, new = self._file_chooser(section, spec, label, value)
+                if changed:
+                    actions.append(Action(ActionKind.SET, section, spec.name, new))
+                continue
             if spec.is_list:
                 changed, new = _list_widget(spec, section, value)
             elif spec.name == "normals" and spec.choices and "facet" in spec.choices:
@@ -209,6 +237,72 @@ class Panel:
             if changed and new != value:
                 actions.append(Action(ActionKind.SET, section, spec.name, new))
         return actions
+
+    def _presets(self, settings: Settings) -> list[Action]:
+        """A combo of the scene's presets (the gallery's pictures); it shows the one the current
+        settings are, if any. Choosing one is a PRESET action: the session applies it."""
+        names = [n for n in SCENES[settings.scene].presets if n != "default"]
+        if not names:
+            return []
+        current = next((n for n in names if _preset_params(settings.scene, n) == settings.params), "")
+        actions = []
+        if imgui.begin_combo(f"preset##{settings.scene}.preset", current or "choose..."):
+            for name in names:
+                if imgui.selectable(f"{name}##preset.{name}", name == current)[0]:
+                    actions.append(Action(ActionKind.PRESET, value=name))
+                self._remember(f"{settings.scene}.preset={name}")
+            imgui.end_combo()
+        self._remember(f"{settings.scene}.preset")
+        imgui.set_item_tooltip("The scene's presets, as the gallery shows them (the camera stays)")
+        return actions
+
+    def _file_chooser(self, section: str, spec: ParamSpec, label: str, value: str) -> tuple[bool, str]:
+        """A file parameter with built-in names (subdivision.mesh): a combo of the names and the
+        recently opened files (most recent first), and below it a path field that opens any file
+        on Enter."""
+        key = f"{section}.{spec.name}"
+        new = value
+        preview = value if value in spec.names else Path(value).name
+        if imgui.begin_combo(label, preview, imgui.ComboFlags_.height_large):  # no scrolling for ~20
+            for name in spec.names:
+                if imgui.selectable(f"{name}##{key}={name}", name == value)[0]:
+                    new = name
+                self._remember(f"{key}={name}")
+            if self._recent:
+                imgui.separator_text("recent files")
+                for i, path in enumerate(self._recent):
+                    if imgui.selectable(f"{Path(path).name}##{key}.recent{i}", path == value)[0]:
+                        new = path
+                    imgui.set_item_tooltip(path)
+                    self._remember(f"{key}.recent{i}")
+            imgui.end_combo()
+        self._remember(key)
+        if spec.help:
+            imgui.set_item_tooltip(spec.help)
+        text = self.path_text.get(key, "")
+        field = "##" if self.can_open_dialog else "open file##"  # the button takes the label's place
+        entered, text = imgui.input_text_with_hint(f"{field}{key}.path", "path/to/mesh.obj, Enter opens",
+                                                   text, imgui.InputTextFlags_.enter_returns_true)
+        self.path_text[key] = text
+        self._remember(f"{key}.path")
+        imgui.set_item_tooltip("The path of any .obj file; Enter opens it (a relative path: from the "
+                               "folder tessera started in)")
+        if entered and text.strip():
+            new = os.path.abspath(os.path.expanduser(text.strip()))
+            self.path_text[key] = ""
+        if self.can_open_dialog:
+            imgui.same_line()
+            if imgui.button(f"Open...##{key}.open") and self._dialog is None:
+                from imgui_bundle import portable_file_dialogs as pfd
+
+                self._dialog = pfd.open_file("Open a mesh", "", ["OBJ files (.obj)", "*.obj", "All files", "*"])
+                self._dialog_key = key
+            self._remember(f"{key}.open")
+        if self._dialog is not None and self._dialog_key == key and self._dialog.ready(0):  # never waits
+            chosen, self._dialog = self._dialog.result(), None
+            if chosen:
+                new = chosen[0]
+        return new != value, new
 
     def _normals(self, section: str, spec: ParamSpec, value: str) -> tuple[bool, str]:
         """Radio buttons, one per choice, on one line; the facet one is also 'display.facet_normals'."""
@@ -228,6 +322,12 @@ class Panel:
     def _remember(self, key: str) -> None:
         lo, hi = imgui.get_item_rect_min(), imgui.get_item_rect_max()
         self.item_rects[key] = ((lo.x, lo.y), (hi.x, hi.y))
+
+
+@lru_cache(maxsize=None)
+def _preset_params(scene: str, name: str):
+    """The scene parameters of a preset (computed once: the panel compares them every frame)."""
+    return Settings.preset(scene, name).params
 
 
 def _list_widget(spec: ParamSpec, section: str, value: tuple):

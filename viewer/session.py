@@ -23,9 +23,10 @@ from viewer.errors import TesseraError
 from viewer.images import save_image
 from viewer.params import spec_of, specs
 from viewer.scenes import SCENES, get_scene
-from viewer.settings import CameraParams, Settings, fit_samples
+from viewer.settings import SHARED, CameraParams, Settings, fit_samples
 
 PREVIEW_S = 0.25  # scene parameters unchanged this long: build at full resolution
+RECENT_FILES = 8  # files the panel's mesh chooser offers again, most recent first
 
 
 @dataclass
@@ -39,6 +40,7 @@ class Status:
     note: str | None = None  # a setting the context cannot honour as asked, and what is used instead
     screenshot: str | None = None
     building: str | None = None  # a scene build in progress on the worker thread
+    recent_files: list[str] = field(default_factory=list)  # opened and built, most recent first
 
 
 class FrameClock:
@@ -141,6 +143,8 @@ class Session:
             self.edit_scene(SCENES[self.settings.scene].remove_point)
         elif kind is ActionKind.TOGGLE_PANEL:
             self.panel_visible = not self.panel_visible
+        elif kind is ActionKind.PRESET:
+            self.apply_preset(action.value)
         else:
             raise ValueError(f"unknown action {action!r}")  # a bug, not a user error
 
@@ -167,6 +171,27 @@ class Session:
         self.settings = dataclasses.replace(self.settings, scene=name, params=self.scene_params[name],
                                             camera=self.scene_cameras.get(name, CameraParams()))
         self._failed = None
+        self.status.error = None
+
+    def apply_preset(self, name: str) -> None:
+        """One of the current scene's presets, as the gallery shows it: the scene's parameters are
+        its defaults with the preset's values; of the shared sections, the keys any preset of this
+        scene sets go back to their defaults unless this one sets them (so "wireframe" then
+        "facet" is not a facet wireframe); the camera stays."""
+        scene = SCENES[self.settings.scene]
+        try:
+            preset = Settings.preset(self.settings.scene, name)  # an unknown name: the error lists them
+            settings = dataclasses.replace(self.settings, params=preset.params)
+            for section in (s for s in SHARED if s != "camera"):
+                touched = {k for values in scene.presets.values() for k in values.get(section, {})}
+                if touched:
+                    settings = settings.with_values(section, **{k: getattr(preset.section(section), k)
+                                                                for k in touched})
+        except TesseraError as exc:
+            self.status.error = str(exc)
+            return
+        self.settings = settings
+        self._scene_changed()
         self.status.error = None
 
     def toggle(self, key: str) -> None:
@@ -265,6 +290,18 @@ class Session:
         self._shown = request.key
         if not request.preview:
             self._good = request.key
+            params = request.key[1]
+            for spec in specs(type(params)):
+                if spec.is_path(getattr(params, spec.name)):
+                    self.remember_file(getattr(params, spec.name))
+
+    def remember_file(self, path: str) -> None:
+        """A file that opened: first in the mesh chooser's recent files (at most RECENT_FILES)."""
+        recent = self.status.recent_files
+        if path in recent:
+            recent.remove(path)
+        recent.insert(0, path)
+        del recent[RECENT_FILES:]
 
     def build_failed(self, message: str) -> None:
         """Show why, and go back to the scene on screen, keeping display and camera. With none to

@@ -30,6 +30,7 @@ from .heightfield import (
     heightfield_strips,
     revolve_profile,
     vertex_buffer,
+    vertex_normals_every,
 )
 from .midpoint import diamond_square, midpoint_profile, square_square
 from .fractal import fbm, fbm_at, reflect_above, ridged
@@ -83,4 +84,5 @@ __all__ = [
     "square_square",
     "value_noise",
     "vertex_buffer",
+    "vertex_normals_every",
 ]

@@ -216,6 +216,23 @@ def vertex_buffer(z, spacing=1.0, origin=(0.0, 0.0), *, apron: int = 0, out=None
     return out
 
 
+def vertex_normals_every(z, spacing, step: int) -> np.ndarray:
+    """(ceil(rows/step), ceil(cols/step), 3) float32: vertex_buffer's normals of z at every
+    `step`-th vertex, bitwise, without computing them at the others (a coarse preview shaded or
+    coloured by the slopes of the full grid)."""
+    z, _ = _as_heights(z)
+    s = np.float32(positive(spacing, "spacing"))
+    step = integer(step, "step", 1)
+    z = z.astype(np.float32)
+    gx = _gradient(z[::step], 0, s, np.float32)[0][:, ::step]  # rows it keeps, every column
+    gy = _gradient(z[:, ::step], 0, s, np.float32)[1][::step]  # columns it keeps, every row
+    n = np.empty(gx.shape + (3,), dtype=np.float32)
+    nx, ny, nz = (np.empty_like(gx) for _ in range(3))
+    _normals_into(gx, gy, nx, ny, nz)
+    n[..., 0], n[..., 1], n[..., 2] = nx, ny, nz
+    return n
+
+
 def facet_vertex_buffer(z, spacing=1.0, origin=(0.0, 0.0), *, apron: int = 0) -> np.ndarray:
     """Interleaved float32 (3 F, 6) for flat shading: each triangle's corners carry its facet normal.
 

@@ -162,3 +162,10 @@ def test_profile_surfaces():
 def test_heightfield_errors(call, message):
     with pytest.raises(GeometryError, match=message):
         call()
+
+
+@pytest.mark.parametrize("step", [1, 2, 4, 8])
+def test_vertex_normals_every_kth_vertex_are_the_vertex_buffers_bitwise(step):
+    z = 0.3 * T.fbm(5, seed=3, shape=(33, 33))
+    full = T.vertex_buffer(z, 2 / 32)[:, 3:].reshape(33, 33, 3)
+    assert np.array_equal(T.vertex_normals_every(z, 2 / 32, step), full[::step, ::step])

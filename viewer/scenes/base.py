@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import threading
+from collections.abc import Callable
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
@@ -134,6 +137,28 @@ class SceneGeometry:
         return center, max(radius, 1e-6)
 
 
+_progress = threading.local()  # each build runs on a thread of its own (viewer/builder.py)
+
+
+def report_progress(done: int, total: int, unit: str = "level") -> None:
+    """Called from build() as it goes: `done` of `total` units (levels, faces) finished. The
+    window's builder shows it ("building level 3 of 5"); anywhere else (the CLI, tests) a no-op."""
+    sink = getattr(_progress, "sink", None)
+    if sink is not None:
+        sink(done, total, unit)
+
+
+@contextmanager
+def progress_to(sink: Callable[[int, int, str], None] | None):
+    """report_progress() on this thread calls sink(done, total, unit) while the block runs."""
+    previous = getattr(_progress, "sink", None)
+    _progress.sink = sink
+    try:
+        yield
+    finally:
+        _progress.sink = previous
+
+
 class Scene:
     """Subclasses set name, title, Params (a frozen dataclass of `param` fields) and presets, and
     write build(). The hooks below are the scene protocol: every scene has them, and the
@@ -148,6 +173,7 @@ class Scene:
     """The panel offers "add point" / "remove point" (add_point, remove_point)."""
 
     def build(self, params) -> SceneGeometry:
+        """The geometry of `params`; a long build may call report_progress(done, total) as it goes."""
         raise NotImplementedError
 
     @staticmethod

@@ -18,7 +18,7 @@ from geometry.polymesh import PolyMesh
 from geometry.subdivision import SCHEMES, max_level, predict_faces, subdivide_levels
 from viewer.params import param
 from viewer.resources import asset_dir
-from viewer.scenes.base import Draw, Lines, Scene, SceneGeometry
+from viewer.scenes.base import Draw, Lines, Scene, SceneGeometry, report_progress
 from viewer.scenes.shading import triangle_list_geometry
 
 MAX_FACES = 2_000_000  # the face budget: a level over it is refused before any work
@@ -43,6 +43,9 @@ ASSET_UP = {
 """The up axis each shipped mesh was written with (assets/PROVENANCE.md); `subdivision.up` is for
 other OBJ files, so a built-in mesh always stands upright."""
 BUILT_IN = ("cube", "tetrahedron", "octahedron", "icosahedron", *ASSETS)
+TRIANGLE_SCHEMES = ("loop", "butterfly", "sqrt3")
+"""Schemes defined on triangles only: a polygon base mesh is triangulated for them (ear clipping
+in each face's plane), and the stats say so."""
 CAGE_COLOR = (0.85, 0.25, 0.15)
 EDGE_COLOR = (0.10, 0.10, 0.12)
 
@@ -135,10 +138,34 @@ def _mesh_key(name: str) -> tuple[str, float]:
     return str(path), path.stat().st_mtime if path.exists() else 0.0
 
 
+@lru_cache(maxsize=16)
+def scheme_base(name: str, stamp: float, up: str, orient: bool, scheme: str):
+    """The mesh `scheme` starts from: the base mesh, triangulated when the scheme takes only
+    triangles and the mesh has other polygons (the default quad cube with Loop)."""
+    base = base_mesh(name, stamp, up, orient)
+    if scheme in TRIANGLE_SCHEMES and isinstance(base, PolyMesh) and not base.is_triangles:
+        return base.to_trimesh()
+    return base
+
+
+_POLYGONS = {1: "point", 2: "segment", 4: "quad", 5: "pentagon", 6: "hexagon"}
+
+
+def triangulated_line(base: PolyMesh, tri, scheme: str) -> str:
+    """What triangulating `base` for `scheme` did, e.g. "6 quads → 12 triangles for loop"."""
+    hist = base.face_size_histogram()
+    def count(n: int, size: int) -> str:
+        return f"{n} {_POLYGONS.get(size, 'triangle' if size == 3 else f'{size}-gon')}{'s' if n != 1 else ''}"
+
+    parts = [count(n, size) for size, n in sorted(hist.items()) if size != 3]
+    kept = f" (and {count(hist[3], 3)})" if 3 in hist else ""
+    return f"{', '.join(parts)}{kept} → {count(tri.n_faces, 3)} for {scheme}"
+
+
 @lru_cache(maxsize=32)
 def subdivided(name: str, stamp: float, up: str, orient: bool, scheme: str, level: int):
     """Level `level` of `scheme`, built from the cached level below it (so a slider is cheap)."""
-    base = base_mesh(name, stamp, up, orient)
+    base = scheme_base(name, stamp, up, orient, scheme)
     if level == 0:
         return base
     previous = subdivided(name, stamp, up, orient, scheme, level - 1) if level > 1 else base
@@ -149,7 +176,7 @@ def subdivided(name: str, stamp: float, up: str, orient: bool, scheme: str, leve
 def level_range(name: str, stamp: float, up: str, scheme: str) -> tuple[int, tuple[int, ...]]:
     """The level slider's top (the highest level under the face budget) and the predicted faces
     of levels 0..MAX_LEVEL: once per mesh and scheme. Reads the mesh: the build worker only."""
-    base = base_mesh(name, stamp, up)
+    base = scheme_base(name, stamp, up, False, scheme)
     top = max_level(scheme, base, MAX_FACES, limit=MAX_LEVEL)
     return top, tuple(predict_faces(scheme, base, level) for level in range(MAX_LEVEL + 1))
 
@@ -243,14 +270,18 @@ class SubdivisionScene(Scene):
 
     def build(self, p: SubdivisionParams) -> SceneGeometry:
         name, stamp = _mesh_key(p.mesh)
-        base = base_mesh(name, stamp, p.up, p.orient)
+        original = base_mesh(name, stamp, p.up, p.orient)
+        base = scheme_base(name, stamp, p.up, p.orient, p.scheme)  # what the scheme subdivides
         levels = level_range(name, stamp, p.up, p.scheme)  # orientation changes no face count
         _remember_levels((p.mesh, p.up, p.scheme), levels)
         faces = levels[1][p.level]
         if faces > MAX_FACES:
             raise GeometryError(f"subdivision.level={p.level}: {p.scheme} would make {faces:,} faces, over the "
                                 f"budget of {MAX_FACES:,}")
-        result = subdivided(name, stamp, p.up, p.orient, p.scheme, p.level)
+        for k in range(p.level + 1):  # level by level (each one cached): the window shows "level k+1 of n"
+            result = subdivided(name, stamp, p.up, p.orient, p.scheme, k)
+            if p.level:
+                report_progress(k, p.level)
         tri = result.to_trimesh() if isinstance(result, PolyMesh) else result
         stats = base_stats(name, stamp, p.up, p.orient)
         nf = result.n_faces
@@ -258,6 +289,7 @@ class SubdivisionScene(Scene):
         nv = _used_vertices(result)
         info = {
             **stats_lines(stats, flipped_faces(name, stamp, p.up) if p.orient else None),
+            **({"base triangulated": triangulated_line(original, base, p.scheme)} if base is not original else {}),
             f"level {p.level} V/E/F": f"{nv} / {e if e is not None else '-'} / {nf}",
             f"level {p.level} χ": nv - e + nf if e is not None else "- (large mesh)",
             f"level {p.level + 1} would be": f"{predict_faces(p.scheme, base, p.level + 1):,} faces",

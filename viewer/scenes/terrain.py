@@ -85,20 +85,31 @@ class TerrainScene(Scene):
     def preview(p: TerrainParams) -> TerrainParams:
         """A 129^2 stand-in while the parameters keep changing. On llvmpipe (2 cores) a 513^2
         rebuild is 41-54 ms and a frame of it ~63 ms; 257^2 still 10-12 ms + 22-28 ms; 129^2 keeps
-        a slider drag above 30 fps (benchmarks/terrain.py, part 3). For diamond-square, fBm and
-        ridged the preview's samples are samples of the full terrain (the lattice hash keeps them)."""
-        return dataclasses.replace(p, size=min(p.size, PREVIEW_SIZE))
+        a slider drag above 30 fps (benchmarks/terrain.py, part 3). The preview is every k-th
+        sample of the full grid's heights (for diamond-square, fBm and ridged the same as a 129^2
+        grid of its own: the lattice hash keeps them), coloured by the full grid's height range
+        and slopes, so a vertex has the colour it will have in the full grid. Its own range would
+        be off by under 2%, but its own slopes (over 4-8x the spacing) are much flatter: greener,
+        with more snow. A range from the parameters alone would recolour the full grid too. The
+        full heights cost 10-25 ms of a 513^2 build's 50-85 ms here (2 cores), 25-55 of 1025^2's 230-440."""
+        if p.size <= PREVIEW_SIZE:
+            return p
+        fields = {f.name: getattr(p, f.name) for f in dataclasses.fields(TerrainParams)}
+        return TerrainPreview(**{**fields, "size": PREVIEW_SIZE}, full_size=p.size)
 
     def build(self, p: TerrainParams) -> SceneGeometry:
         if p.view == "profile":
             return _profile_geometry(p)
-        kwargs = {"H": p.roughness, "seed": p.seed}
-        if p.algorithm in ("fbm", "ridged"):
-            kwargs.update(octaves=p.octaves, lacunarity=p.lacunarity, frequency=p.frequency)
-        if p.algorithm == "ridged":
-            kwargs["offset"] = p.ridge_offset
-        h = terrain.generate(p.algorithm, p.size, **kwargs)
-        h = h / max(float(np.abs(h).max()), 1e-12)  # the highest point at `height`, whatever the algorithm
+        h = _heights(p)
+        peak = max(float(np.abs(h).max()), 1e-12)  # the highest point at `height`, whatever the algorithm
+        step = 2 ** (p.full_size - p.size) if isinstance(p, TerrainPreview) else 1
+        full_spacing = EXTENT / (h.shape[0] - 1)
+        h = h / peak
+        if step > 1:
+            # colours from the full grid's heights and slopes at the samples the preview keeps:
+            # its own (smoother, 4-8x coarser) slopes would show less rock, more grass and snow
+            slope_z = terrain.vertex_normals_every(p.height * h, full_spacing, step)[..., 2].ravel()
+            h = h[::step, ::step]
         n = h.shape[0]
         spacing = EXTENT / (n - 1)
         z = p.height * h
@@ -106,7 +117,9 @@ class TerrainScene(Scene):
         # and half the memory traffic of float64 at 513^2
         vertices = terrain.vertex_buffer(z, spacing, (-EXTENT / 2, -EXTENT / 2))
         positions, normals = vertices[:, :3], vertices[:, 3:]
-        colors = terrain_colors(h.ravel().astype(np.float32), normals[:, 2], p)
+        if step == 1:
+            slope_z = normals[:, 2]
+        colors = terrain_colors(h.ravel().astype(np.float32), slope_z, p)
         info = {"grid": f"{n} x {n}", "list indices": 6 * (n - 1) ** 2}
         if p.algorithm == "fbm":
             info["gain"] = f"lacunarity^-H = {p.lacunarity ** -p.roughness:.3f}"  # Musgrave: amplitude per octave
@@ -121,6 +134,23 @@ class TerrainScene(Scene):
         frame = np.array([[-half, -half, -p.height], [half, half, p.height]])
         return SceneGeometry(positions, normals, draws, flat=p.normals == "facet", info=info, colors=colors,
                              frame=frame)
+
+
+@dataclass(frozen=True)
+class TerrainPreview(TerrainParams):
+    """TerrainParams of a 129^2 preview (`size`) of the grid of size exponent `full_size`."""
+
+    full_size: int = PREVIEW_SIZE
+
+
+def _heights(p: TerrainParams) -> np.ndarray:
+    """The full grid's raw heights (a preview's too: it keeps every k-th of them)."""
+    kwargs = {"H": p.roughness, "seed": p.seed}
+    if p.algorithm in ("fbm", "ridged"):
+        kwargs.update(octaves=p.octaves, lacunarity=p.lacunarity, frequency=p.frequency)
+    if p.algorithm == "ridged":
+        kwargs["offset"] = p.ridge_offset
+    return terrain.generate(p.algorithm, getattr(p, "full_size", p.size), **kwargs)
 
 
 PROFILE_HEIGHT = 0.7  # the profile is drawn normalised to this peak, on a width of 2
