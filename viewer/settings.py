@@ -9,11 +9,11 @@ from __future__ import annotations
 import dataclasses
 import json
 import os
-import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
+from geometry.regular_file import NO_WAIT, FileTooLarge, NotRegularFile, irregular_kind, read_regular
 from viewer.errors import SettingsError
 from viewer.params import Color, did_you_mean, from_dict, param, shown, spec_of, specs, to_dict
 
@@ -183,7 +183,7 @@ class Settings:
                 _refuse_irregular(os.stat(path), cannot)
             except FileNotFoundError:
                 pass
-            fd = os.open(path, os.O_WRONLY | os.O_CREAT | _NO_WAIT, 0o666)
+            fd = os.open(path, os.O_WRONLY | os.O_CREAT | NO_WAIT, 0o666)
             with os.fdopen(fd, "wb") as f:
                 _refuse_irregular(os.fstat(fd), cannot)  # one swapped in since the stat
                 f.truncate(0)
@@ -242,35 +242,25 @@ def _json_int(text: str):
         return _JsonInt(text)
 
 
-_NO_WAIT = getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_BINARY", 0)  # a FIFO opens at once; O_BINARY: Windows
-_KINDS = ((stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a FIFO"), (stat.S_ISCHR, "a character device"),
-          (stat.S_ISBLK, "a block device"), (stat.S_ISSOCK, "a socket"))
-
-
 def _refuse_irregular(st: os.stat_result, prefix: str) -> None:
-    if not stat.S_ISREG(st.st_mode):
-        kind = next((name for test, name in _KINDS if test(st.st_mode)), "not a file")
+    kind = irregular_kind(st.st_mode)
+    if kind is not None:
         raise SettingsError(f"{prefix}: not a regular file ({kind})")
 
 
 def _read_regular(path: str | Path, source: str) -> bytes:
-    """The bytes of `path`, which must be a regular file (symlinks followed) of at most
-    MAX_SETTINGS_BYTES: stat before opening, so a FIFO is never opened, and fstat after opening
-    with O_NONBLOCK, so one swapped in between neither blocks nor is read."""
+    """The bytes of `path`: a regular file (symlinks followed; a FIFO is never opened to block,
+    see geometry/regular_file.py) of at most MAX_SETTINGS_BYTES."""
     try:
-        st = os.stat(path)
-        _refuse_irregular(st, source)
-        _refuse_large(st.st_size, source)
-        fd = os.open(path, os.O_RDONLY | _NO_WAIT)
-        with os.fdopen(fd, "rb") as f:
-            _refuse_irregular(os.fstat(fd), source)
-            data = f.read(MAX_SETTINGS_BYTES + 1)  # a file that grows, or /proc's size 0, stops here
+        return read_regular(path, MAX_SETTINGS_BYTES)
+    except NotRegularFile as exc:
+        raise SettingsError(f"{source}: not a regular file ({exc.kind})") from None
+    except FileTooLarge:
+        _refuse_large(MAX_SETTINGS_BYTES + 1, source)
     except ValueError:  # "embedded null byte"
         raise SettingsError(f"{source}: cannot read settings (the path contains a NUL character)") from None
     except OSError as exc:
         raise SettingsError(f"{source}: cannot read settings ({exc.strerror or exc})") from None
-    _refuse_large(len(data), source)
-    return data
 
 
 def _refuse_large(size: int, source: str) -> None:

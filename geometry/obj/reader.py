@@ -14,8 +14,8 @@ the reference reader.
 from __future__ import annotations
 
 import os
-import stat
 
+from ..regular_file import NotRegularFile, read_regular
 from . import blocks, reference, vectorized
 from .fast import NotHandled
 from .mesh import ObjError, ObjMesh
@@ -39,30 +39,14 @@ def parse_obj(data, path=None) -> ObjMesh:
     return reference.parse_reference(data, path)
 
 
-_KINDS = ((stat.S_ISDIR, "a directory"), (stat.S_ISFIFO, "a FIFO"), (stat.S_ISCHR, "a character device"),
-          (stat.S_ISBLK, "a block device"), (stat.S_ISSOCK, "a socket"))
-
-
-def _regular(mode: int, path: str) -> None:
-    """ObjError unless `mode` is a regular file's: /dev/zero would be read until memory runs
-    out, a FIFO would block until something writes to it."""
-    if not stat.S_ISREG(mode):
-        kind = next((name for is_kind, name in _KINDS if is_kind(mode)), "a special file")
+def _read_file(path: str) -> bytes:
+    """The bytes of the regular file at `path` (see geometry/regular_file.py), or ObjError."""
+    try:
+        return read_regular(path)
+    except NotRegularFile as e:
         target = os.path.realpath(path)
         link = f" (a link to {target})" if target != os.path.abspath(path) else ""
-        raise ObjError(f"is {kind}{link}, not a regular file", path)
-
-
-def _read_file(path: str) -> bytes:
-    """The bytes of the regular file at `path` (links followed). Checked before opening, and
-    again on the open file, which O_NONBLOCK opens without waiting for a FIFO's writer, in case
-    the path was replaced in between."""
-    try:
-        _regular(os.stat(path).st_mode, path)
-        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_BINARY", 0))
-        with open(fd, "rb") as fh:
-            _regular(os.fstat(fd).st_mode, path)
-            return fh.read()
+        raise ObjError(f"is {e.kind}{link}, not a regular file", path) from None
     except OSError as e:
         raise ObjError(f"cannot read the file: {e.strerror or e}", path) from None
 

@@ -73,7 +73,7 @@ def test_a_fifo_is_refused_without_blocking(tmp_path):
 
 
 def test_a_directory_is_refused(tmp_path):
-    with pytest.raises(ObjError, match="is a directory, not a regular file") as info:
+    with pytest.raises(ObjError, match="is a folder, not a regular file") as info:
         read_obj(tmp_path)
     assert info.value.path == str(tmp_path) and info.value.line is None
 
