@@ -89,11 +89,42 @@ def test_display_toggles_camera_and_panel():
     assert s.panel_visible is False
 
 
-def test_every_action_kind_is_applied():
-    s = session("curve")
-    for kind in ActionKind:
-        s.apply(Action(kind, "display", "wireframe", True) if kind is ActionKind.SET else
-                Action(kind, key="wireframe", value="curve"))
+def _moved_camera(s: Session) -> Session:
+    s.set_value("camera", "azimuth", 12.0)
+    return s
+
+
+# each kind: (scene, its action, what must hold after it); a new kind without a row fails below
+ACTION_EFFECTS = {
+    ActionKind.SET: ("curve", Action(ActionKind.SET, "display", "wireframe", True),
+                     lambda s, n: s.settings.display.wireframe is True),
+    ActionKind.SCENE: ("curve", Action(ActionKind.SCENE, value="terrain"), lambda s, n: s.settings.scene == "terrain"),
+    ActionKind.TOGGLE: ("curve", Action(ActionKind.TOGGLE, key="normal_vectors"),
+                        lambda s, n: s.settings.display.normal_vectors is True),
+    ActionKind.TOGGLE_FACET: ("shapes", Action(ActionKind.TOGGLE_FACET),
+                              lambda s, n: s.settings.params.normals != Settings.default("shapes").params.normals),
+    ActionKind.RESET_CAMERA: ("sphere", Action(ActionKind.RESET_CAMERA), lambda s, n: s.settings.camera == CameraParams()),
+    ActionKind.SCREENSHOT: ("sphere", Action(ActionKind.SCREENSHOT), lambda s, n: s.screenshot_requested),
+    ActionKind.RANDOMIZE_SEED: ("terrain", Action(ActionKind.RANDOMIZE_SEED),
+                                lambda s, n: s.status.error is None and s.settings.params.seed != n),
+    ActionKind.ADD_POINT: ("curve", Action(ActionKind.ADD_POINT), lambda s, n: len(s.settings.params.points) == n + 1),
+    ActionKind.REMOVE_POINT: ("curve", Action(ActionKind.REMOVE_POINT),
+                              lambda s, n: len(s.settings.params.points) == n - 1),
+    ActionKind.TOGGLE_PANEL: ("sphere", Action(ActionKind.TOGGLE_PANEL), lambda s, n: s.panel_visible is False),
+    ActionKind.PRESET: ("curve", Action(ActionKind.PRESET, value="circle"),
+                        lambda s, n: s.settings.params == Settings.preset("curve", "circle").params),
+}
+
+
+@pytest.mark.parametrize("kind", list(ActionKind), ids=lambda k: k.name)
+def test_every_action_kind_is_applied(kind):
+    assert kind in ACTION_EFFECTS, f"no check for {kind}"
+    scene, action, holds = ACTION_EFFECTS[kind]
+    s = _moved_camera(session(scene))
+    before = getattr(s.settings.params, "seed", None) if scene == "terrain" else len(getattr(s.settings.params, "points", ()))
+    assert not holds(s, before)  # not already so: the check can fail
+    s.apply(action)
+    assert holds(s, before), f"{kind} did not do its job (error: {s.status.error})"
 
 
 def test_points_are_added_removed_and_moved_through_the_scene():

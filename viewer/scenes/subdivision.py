@@ -79,7 +79,7 @@ def base_mesh(name: str, stamp: float = 0.0, up: str = "y", orient: bool = False
     with `orient` its faces are flipped to agree with their neighbours (closed parts outward)."""
     up = up_axis(name, up)
     if orient:
-        return orient_consistently(base_mesh(name, stamp, up))[0]
+        return _oriented(name, stamp, up)[0]
     if name == "cube":
         return _cube_quads()
     if name in ("tetrahedron", "octahedron", "icosahedron"):
@@ -202,8 +202,13 @@ def base_stats(name: str, stamp: float, up: str, orient: bool):
 
 
 @lru_cache(maxsize=16)
+def _oriented(name: str, stamp: float, up: str):
+    """(the consistently oriented base mesh, what orient_consistently found), computed once."""
+    return orient_consistently(base_mesh(name, stamp, up))
+
+
 def flipped_faces(name: str, stamp: float, up: str) -> int:
-    return int(orient_faces(base_mesh(name, stamp, up)).flip.sum())
+    return int(_oriented(name, stamp, up)[1].flip.sum())
 
 
 def stats_lines(s, flipped: int | None) -> dict:
