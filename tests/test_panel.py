@@ -234,8 +234,10 @@ def test_labels_are_words_and_visible_when_names_real_choices():
             assert "_" not in spec.label, (cls.__name__, spec.name, spec.label)
             for key, wanted in (spec.visible_when or {}).items():
                 assert key in by_name, (spec.name, key)
-                if isinstance(wanted, Not):  # names a built-in value of a path parameter
-                    assert set(wanted.values) <= set(by_name[key].names or by_name[key].choices), (spec.name, key)
+                if isinstance(wanted, Not):  # names a built-in value of a path parameter, or "" (no file)
+                    other = by_name[key]
+                    valid = set(other.names or other.choices or ()) | ({""} if other.path else set())
+                    assert set(wanted.values) <= valid, (spec.name, key)
                     continue
                 choices = by_name[key].choices or (True, False)
                 assert set(wanted if isinstance(wanted, tuple) else (wanted,)) <= set(choices), (spec.name, key)

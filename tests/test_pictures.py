@@ -27,7 +27,12 @@ def _white(scene: str, preset: str, size: int = 120) -> Settings:
 @pytest.mark.parametrize("scene, preset", all_presets())
 def test_every_tile_frames_everything_it_draws(offscreen, scene, preset):
     """The outermost ring of pixels is background: nothing drawn (terrain corners, normal
-    vectors, cages) runs off the tile."""
+    vectors, cages) runs off the tile. (A preset whose camera is inside the scene says so.)"""
+    if preset in SCENES[scene].unframed_presets:
+        image, _ = offscreen.render(_white(scene, preset))
+        ring = np.concatenate([image[0], image[-1], image[:, 0], image[:, -1]]).astype(int)
+        assert (np.abs(ring - WHITE).max(axis=1) > 12).any()  # it does run off: else it should not say so
+        return
     image, _ = offscreen.render(_white(scene, preset))
     ring = np.concatenate([image[0], image[-1], image[:, 0], image[:, -1]]).astype(int)
     off = np.abs(ring - WHITE).max(axis=1) > 12

@@ -2,35 +2,21 @@
 
 from __future__ import annotations
 
-import json
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 
 from imagecompare import compare, load
 from viewer.settings import Settings
-from xserver import Xvfb, require
+from xserver import run_driver
 
 HERE = Path(__file__).resolve().parent
 
 
 @pytest.fixture(scope="module")
 def driven(tmp_path_factory):
-    require("xdotool")
-    server = Xvfb()
     out = tmp_path_factory.mktemp("window")
-    try:
-        env = {**os.environ, "DISPLAY": server.display}
-        env.pop("WAYLAND_DISPLAY", None)
-        proc = subprocess.run([sys.executable, str(HERE / "window_driver.py"), str(out)], env=env,
-                              capture_output=True, text=True, timeout=300)
-    finally:
-        server.stop()
-    assert proc.returncode == 0, f"driver failed:\n{proc.stdout}\n{proc.stderr}"
-    return out, json.loads((out / "results.json").read_text())
+    return out, run_driver(HERE / "window_driver.py", out)
 
 
 def test_panel_is_drawn(driven):

@@ -12,7 +12,6 @@ import ctypes.util
 import errno
 import json
 import os
-import subprocess
 import sys
 import threading
 import time
@@ -20,7 +19,6 @@ from pathlib import Path
 
 import glfw
 import numpy as np
-from PIL import Image
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
@@ -30,79 +28,23 @@ from viewer.scenes import subdivision  # noqa: E402
 from viewer.scenes.sphere import SphereScene  # noqa: E402
 from viewer.settings import Settings  # noqa: E402
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import window_driver_tools as tools  # noqa: E402
+from window_driver_tools import changed_fraction, click, frames, settle, until, view_of, wait_for_build, xdo  # noqa: E402,F401
+
 OUT = Path(sys.argv[1])
 HERE_ASSETS = Path(__file__).resolve().parents[1] / "assets"
 results: dict = {}
 
 
-def xdo(*args: str) -> None:
-    subprocess.run(["xdotool", *args], check=True, timeout=20)
-
-
-def frames(app: App, n: int = 4) -> None:
-    app.run(frames=n)
-
-
-def settle(app: App) -> None:
-    """Frames until no scene build is pending on the worker thread and the 3D view has its
-    final, multisampled image (see progressive.py)."""
-    for _ in range(2000):
-        if app.view.refined and not app.builder.pending:
-            return
-        frames(app, 1)
-    raise RuntimeError("the view never settled")
-
-
 def grab(app: App, name: str) -> np.ndarray:
-    settle(app)
-    w, h = app.window.buffer_size
-    app.frame()  # draw into the back buffer and read it before the swap
-    data = app.ctx.screen.read(viewport=(0, 0, w, h), components=3, alignment=1)
-    image = np.frombuffer(data, np.uint8).reshape(h, w, 3)[::-1]
-    Image.fromarray(image).save(OUT / f"{name}.png")
-    app.window.swap_buffers()
-    return image
-
-
-def view_of(app: App, image: np.ndarray) -> np.ndarray:
-    x, _, w, _ = app.view_viewport()
-    return image[:, x : x + w]
-
-
-def changed_fraction(a: np.ndarray, b: np.ndarray) -> float:
-    return float((np.abs(a.astype(int) - b.astype(int)).max(axis=-1) > 16).mean())
+    return tools.grab(app, OUT, name)
 
 
 def red_pixels(app: App, image: np.ndarray) -> int:
     """Pixels of the panel in the error color (an error shown in red)."""
     panel = image[:, : app.view_viewport()[0]].astype(int)
     return int(((panel[..., 0] > 200) & (panel[..., 1] < 100) & (panel[..., 2] < 100)).sum())
-
-
-def click(app: App, key: str) -> None:
-    """Move the real pointer to the middle-left of a widget (its imgui item rectangle) and click."""
-    (x0, y0), (x1, y1) = app.panel.item_rects[key]
-    wx, wy = glfw.get_window_pos(app.window._window)
-    xdo("mousemove", str(int(wx + x0 + 8)), str(int(wy + (y0 + y1) / 2)))
-    frames(app, 3)
-    xdo("mousedown", "1")
-    frames(app, 3)
-    xdo("mouseup", "1")
-    frames(app, 4)
-
-
-def until(app: App, done, limit: int = 3000) -> None:
-    """Frames until done() holds."""
-    for _ in range(limit):
-        if done():
-            return
-        frames(app, 1)
-    raise RuntimeError("the window never got there")
-
-
-def wait_for_build(app: App) -> None:
-    """Frames until no build is pending and the settings' scene is on screen (or has failed)."""
-    until(app, lambda: not app.builder.pending and app.session.build_request(app.builder.cached) is None)
 
 
 def timed_frames(app: App, seconds: float) -> list[float]:

@@ -49,3 +49,23 @@ class Xvfb:
             self.proc.wait(timeout=10)
         except subprocess.TimeoutExpired:
             self.proc.kill()
+
+
+def run_driver(script, out) -> dict:
+    """Run a window driver script (tests/window_*driver.py) on a private Xvfb with real input
+    (xdotool); its results.json. The driver runs in its own process: the window's GLX context
+    and the tests' EGL context stay apart."""
+    import json
+    import sys
+
+    require("xdotool")
+    server = Xvfb()
+    try:
+        env = {**os.environ, "DISPLAY": server.display}
+        env.pop("WAYLAND_DISPLAY", None)
+        proc = subprocess.run([sys.executable, str(script), str(out)], env=env, capture_output=True, text=True,
+                              timeout=300)
+    finally:
+        server.stop()
+    assert proc.returncode == 0, f"driver failed:\n{proc.stdout}\n{proc.stderr}"
+    return json.loads((out / "results.json").read_text())

@@ -30,6 +30,7 @@ from viewer.session import Session
 from viewer.status import FrameClock
 from viewer.settings import Settings
 from viewer.view2d import View2D
+from viewer.gizmo import NodeGizmo
 from viewer.window_picking import WindowPicking
 
 DOUBLE_CLICK_S = 0.35
@@ -89,6 +90,7 @@ class App:
         self.renderer = Renderer(self.ctx)
         self.view = ProgressiveView(self.ctx, self.renderer)
         self.picking = WindowPicking(self)
+        self.gizmo = NodeGizmo(self)
         self.session = Session(settings, max_samples=self.ctx.max_samples, screenshot_dir=screenshot_dir)
         self.session.status.renderer = f"{self.ctx.info['GL_RENDERER']}, OpenGL {self.ctx.info['GL_VERSION']}"
         self.builder = SceneBuilder(self.ctx)
@@ -187,11 +189,15 @@ class App:
             self._close_popups = False
         if session.panel_visible:
             status.stats = dict(self.mesh.stats) if self.mesh else {}
+            status.tree = self.mesh.tree if self.mesh else None
             if self.mesh and self.view.refined:
                 status.stats["view"] = "still image (its MSAA render's time above)"
             status.frame_ms = frame_ms
             for action in self.panel.draw(session.settings, status, float(h)):
                 session.apply(action)
+        self.gizmo.operation = self.panel.tree.gizmo_operation
+        for action in self.gizmo.draw():
+            session.apply(action)
         # a widget held (a slider mid-drag) counts as open too: Esc lets go of nothing by quitting
         self._popup_open = imgui.is_popup_open("", imgui.PopupFlags_.any_popup_id) or imgui.is_any_item_active()
         imgui.render()
@@ -304,7 +310,7 @@ class App:
             self.picking.released(x, y, button, self._drag_handle is not None)
             self._drag_button = self._drag_handle = None
             return
-        if imgui.get_io().want_capture_mouse or not self._in_view(x):
+        if imgui.get_io().want_capture_mouse or not self._in_view(x) or self.gizmo.captures_mouse():
             return
         self._drag_button = button
         self.picking.pressed(x, y, button)

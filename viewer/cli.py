@@ -201,6 +201,8 @@ def _format_value(value, limit: int = 40) -> str:
         text = "; ".join(",".join(f"{c:g}" for c in v) for v in value) if value and isinstance(value[0], tuple) \
             else ",".join(f"{c:g}" for c in value)
         return text if len(text) <= limit else text[: limit - 3] + "..."
+    if value == "":
+        return '""'  # empty text (no file, no node), as a shell takes it: --set scenegraph.node=""
     return str(value)
 
 

@@ -57,17 +57,19 @@ def cmd_turntable(args) -> int:
 
 def cmd_pick(args) -> int:
     from viewer.offscreen import OffscreenRenderer
-    from viewer.picking import pick_scene
+    from viewer.picking import pick_scene_and_ray
 
     settings = settings_from_args(args)
     x, y = parse_at(args.at, (settings.render.width, settings.render.height))
     renderer = OffscreenRenderer(backend_of(args))
     try:
-        pick = pick_scene(renderer, settings, x, y, args.kind)
+        pick, ray = pick_scene_and_ray(renderer, settings, x, y, args.kind)
     finally:
         renderer.release()
     answer = pick.as_json(settings.scene) if pick is not None else {"scene": settings.scene, "kind": None}
     answer["pixel"] = [x, y]
+    if ray is not None:
+        answer["ray"] = ray  # the exact CPU ray pick through the pixel's centre (the scene graph's)
     if pick is not None:
         answer["lines"] = pick.lines()
     print(json.dumps(answer, ensure_ascii=False))

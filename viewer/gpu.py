@@ -79,6 +79,8 @@ class GpuMesh:
         self.source, self.draws = geometry.source, draws  # for picking (viewer/selection.py)
         self.chart, self.table = geometry.chart, geometry.table
         self.color_by = geometry.color_by
+        self.cull, self.tree = geometry.cull, geometry.tree
+        self._runs: list[DrawRange] | None = None  # this frame's culled ranges (set_view), None: all
         self._elements = None
         self._quantities: dict = {}
         self._quantity_names: tuple[str, ...] | None = None
@@ -134,20 +136,40 @@ class GpuMesh:
 
         return self._vaos.get(program, "mesh", make)
 
+    def set_view(self, view, proj, cull: bool = True) -> None:
+        """Cull for this frame's matrices, when the scene culls (viewer/scenes/scenegraph.py): the
+        draws that follow render only the runs of triangles it keeps, and the stats say how many
+        nodes it drew and culled. `cull=False` (the pick pass) draws everything."""
+        self._runs = None
+        if self.cull is None or not cull or not self.ranges:
+            return
+        runs, stats = self.cull(view, proj)
+        first = self.ranges[0].first
+        self._runs = [DrawRange(moderngl.TRIANGLES, first + 3 * int(a), 3 * int(n)) for a, n in runs]
+        self.stats.update(stats)
+
+    def _frame_ranges(self) -> list[DrawRange]:
+        return self.ranges if self._runs is None else self._runs
+
     def draw(self, program: moderngl.Program, draw_id=None) -> None:
         """One GL draw call per range; `draw_id` (a uniform) is set to the range's number when given."""
         if not self.ranges:
             return
         vao = self.vao(program)
-        for i, r in enumerate(self.ranges):
+        for i, r in enumerate(self._frame_ranges()):
             if draw_id is not None:
-                draw_id.value = i
+                draw_id.value = i if self._runs is None else 0  # a culled scene is one draw, cut into runs
             vao.render(r.mode, vertices=r.count, first=r.first)
 
     def draw_numbered(self, program: moderngl.Program, first_triangle) -> None:
         """Like draw(), setting the uniform `first_triangle` to the number of triangles drawn by
         the calls before (gl_PrimitiveID restarts at 0 in each call; see viewer/selection.py)."""
         vao = self.vao(program)
+        if self._runs is not None:  # runs of one triangle list: a run starts at its own triangle
+            for r in self._runs:
+                first_triangle.value = (r.first - self.ranges[0].first) // 3
+                vao.render(r.mode, vertices=r.count, first=r.first)
+            return
         first = 0
         for r in self.ranges:
             first_triangle.value = first

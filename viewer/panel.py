@@ -19,6 +19,7 @@ from viewer.scenes import SCENES
 from viewer.selection import KINDS
 from viewer.status import Status
 from viewer.settings import CameraParams, DisplayParams, Settings
+from viewer.tree_panel import TreePanel
 from viewer.widgets import list_widget, load_font, preset_params, status_has_mesh, widget, wrapped
 
 ERROR_COLOR = imgui.ImVec4(0.95, 0.25, 0.22, 1.0)
@@ -90,6 +91,7 @@ class Panel:
         edited is the panel's, not a setting."""
         self._recent: list[str] = []
         self._inspect_was_on = False
+        self.tree = TreePanel(self._remember)  # the scene graph's tree, node editor and gizmo choice
         self._quantities: tuple[str, ...] = ("none",)
         self.inspect_text: list[str] = []
         """The lines the inspect section showed last frame (tests read them)."""
@@ -151,6 +153,7 @@ class Panel:
                 if imgui.button("remove point"):
                     actions.append(Action(ActionKind.REMOVE_POINT))
                 imgui.text_colored(MUTED, "drag the points in the view")
+            actions += self.tree.draw(status.tree, settings.params)
 
         if imgui.collapsing_header("display", imgui.TreeNodeFlags_.default_open):
             hidden = MESH_DISPLAY if SCENES[settings.scene].point_editing else ()

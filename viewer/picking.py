@@ -54,6 +54,7 @@ class Picker:
         prog["u_view"].write(view.astype(np.float32).tobytes())
         prog["u_proj"].write(proj.astype(np.float32).tobytes())
         if mesh.ranges:
+            mesh.set_view(view, proj)  # culled as the picture is: what the cull skips is off screen
             mesh.draw_numbered(prog, prog["u_first_triangle"])
         else:
             prog["u_level"].value = float(mesh.patches.level)
@@ -118,10 +119,23 @@ def element_at(mesh: GpuMesh, hit, kind: str):
 def pick_scene(offscreen, settings, x: int, y: int, kind: str = "face"):
     """`tessera pick`: build the scene of `settings` on an OffscreenRenderer, pick pixel (x, y)
     (from the top left) of a view of the settings' render size. A Pick, a PatchPick, or None."""
+    return pick_scene_and_ray(offscreen, settings, x, y, kind)[0]
+
+
+def pick_scene_and_ray(offscreen, settings, x: int, y: int, kind: str = "face"):
+    """pick_scene(), and what the scene's exact CPU ray pick finds through the centre of the same
+    pixel (Source.ray: the scene graph's), or None for a scene without one."""
     mesh = offscreen.build(settings)
     try:
         r = settings.render
         hit = offscreen.picker().pick(mesh, settings.display, settings.camera, (r.width, r.height), x, y)
-        return element_at(mesh, hit, kind)
+        ray = None
+        if mesh.source is not None and mesh.source.ray is not None:
+            from geometry.scene_graph.raypick import camera_ray
+
+            view, proj = offscreen.renderer.matrices(mesh, settings.display, settings.camera, (0, 0, r.width, r.height))
+            view_proj = (view.astype(np.float64) @ proj.astype(np.float64)).T  # row-vector -> column convention
+            ray = mesh.source.ray(*camera_ray(np.linalg.inv(view_proj), x + 0.5, y + 0.5, r.width, r.height))
+        return element_at(mesh, hit, kind), ray
     finally:
         mesh.release()

@@ -78,6 +78,7 @@ class Renderer:
         ctx.scissor = None
 
         view, proj = self.matrices(mesh, display, cam, viewport)
+        mesh.set_view(view, proj)
         surface = dict(u_view=view, u_proj=proj, u_color=display.color, u_wire_color=WIRE_COLOR,
                        u_wire_width=display.wire_width, u_viewport=(float(width), float(height)))
         quantity = mesh.quantity(display)  # (location, texture, legend) or None

@@ -55,15 +55,20 @@ class Pick:
     face: int
     info: FaceInfo | VertexInfo | EdgeInfo
     origin: str | None = None  # where the element comes from (a subdivision's base face or vertex)
+    fields: tuple = ()  # more (key, value) pairs for the JSON (the scene graph's node path)
 
     def lines(self) -> list[str]:
         return self.info.lines() + ([self.origin] if self.origin else [])
+
+    def field(self, key: str, default=None):
+        return dict(self.fields).get(key, default)
 
     def as_json(self, scene: str) -> dict:
         out = {"scene": scene, "kind": self.kind, "index": self.index, "face": self.face,
                "position": [round(float(x), 6) for x in self.point]}
         if self.origin:
             out["origin"] = self.origin
+        out.update(self.fields)
         return out
 
 
@@ -110,7 +115,7 @@ class Elements:
 
     def __init__(self, source: Source, draws: list[Draw]):
         self.inspector = MeshInspector(source.get_mesh())
-        self.origin = source.origin
+        self.origin, self.fields = source.origin, source.fields
         mesh = self.inspector.mesh
         n = max(mesh.n_vertices, 1)
         drawn = drawn_triangles(draws)
@@ -150,7 +155,8 @@ class Elements:
             index = ins.nearest_edge(t, bary)
             info = ins.edge(index)
         return Pick(kind, int(index), tuple(float(x) for x in point), face, info,
-                    self.origin(kind, int(index)) if self.origin is not None else None)
+                    self.origin(kind, int(index)) if self.origin is not None else None,
+                    tuple(self.fields(kind, int(index)).items()) if self.fields is not None else ())
 
     def highlight(self, pick: Pick, color=HIGHLIGHT) -> list[Lines]:
         """Overlays that mark a picked element: a face's outline, a vertex's dot, an edge."""

@@ -35,6 +35,7 @@ class Status:
     inspect: Inspect = field(default_factory=Inspect)
     quantities: tuple[str, ...] = ()  # what display.quantity can name for the mesh on screen
     colored: bool = False  # the mesh on screen is coloured by a quantity (its scene's own, or display.quantity)
+    tree: dict | None = None  # the scene's tree of named parts (the scene graph's nodes), if it has one
 
 
 class FrameClock:

@@ -4,6 +4,7 @@ moved over the view or a click landed, with picking on (P): other frames pay not
 
 from __future__ import annotations
 
+from viewer.actions import Action, ActionKind
 from viewer.picking import Picker, element_at
 from viewer.selection import HIGHLIGHT, HOVER, PatchPick, highlight_patch
 
@@ -52,6 +53,7 @@ class WindowPicking:
         if self._select_at is not None:
             inspect.selected = self.pick_at(*self._select_at)
             self._select_at = None
+            self._select_node(inspect.selected)
         pointer, self._pointer = self._pointer, None
         if pointer is not None and not dragging:
             inspect.hover = self.pick_at(*pointer)
@@ -66,6 +68,15 @@ class WindowPicking:
             marks += self._highlight(inspect.selected, HIGHLIGHT)
         key = tuple((p.kind, p.index) if p else None for p in (inspect.hover, inspect.selected))
         return marks, key
+
+    def _select_node(self, pick) -> None:
+        """A click on a scene graph's node selects the node (its `node` setting), as its row in the
+        panel's tree does: the panel then shows its path, matrices and editor."""
+        session = self.app.session
+        node = pick.field("node") if pick is not None and hasattr(pick, "field") else None
+        params = session.settings.params
+        if node and hasattr(params, "node") and params.node != node:
+            session.apply(Action(ActionKind.SET, session.settings.scene, "node", node))
 
     def _highlight(self, pick, color) -> list:
         if isinstance(pick, PatchPick):

@@ -7,6 +7,7 @@ from viewer.scenes.base import Draw, Scene, SceneGeometry
 from viewer.scenes.curve import CurveScene
 from viewer.scenes.patches import PatchScene, TeapotScene
 from viewer.scenes.resample import ResampleScene
+from viewer.scenes.scenegraph import SceneGraphScene
 from viewer.scenes.shapes import ShapesScene
 from viewer.scenes.simplify import SimplifyScene
 from viewer.scenes.smooth import SmoothScene
@@ -16,7 +17,7 @@ from viewer.scenes.terrain import TerrainScene
 
 SCENES: dict[str, type[Scene]] = {
     cls.name: cls for cls in (ShapesScene, SphereScene, CurveScene, TeapotScene, PatchScene, SubdivisionScene, TerrainScene,
-                              SimplifyScene, ResampleScene, SmoothScene)
+                              SimplifyScene, ResampleScene, SmoothScene, SceneGraphScene)
 }
 
 

@@ -93,6 +93,10 @@ class Source:
     drawn: bool = True  # the drawn triangles are this mesh's (False: GPU patches stand in for it)
     quantities: Callable[[], list] | None = None  # the scene's own quantities (terrain: height, slope)
     origin: Callable[[str, int], str | None] | None = None  # (kind, index) -> where it comes from (subdivision)
+    # (kind, index) -> more about a picked element for `tessera pick`'s JSON (the scene graph's node path)
+    fields: Callable[[str, int], dict] | None = None
+    # (origin, direction) of a world-space ray -> what an exact CPU ray pick finds (a dict for the JSON), or None
+    ray: Callable[[np.ndarray, np.ndarray], dict | None] | None = None
 
     def get_mesh(self):
         if callable(self.mesh):
@@ -122,6 +126,10 @@ class SceneGeometry:
     chart: Any = None  # a viewer.chart.Chart drawn in the view's bottom-right corner
     table: tuple | None = None  # (header, rows): `tessera render` writes it as CSV beside the image
     color_by: str | None = None  # a quantity of the Source the scene colours by while display.quantity is none
+    # per frame, (view, proj) -> (face runs (K, 2) [first, count) of the triangles to draw, stats):
+    # a view-frustum cull (the scene graph's); None draws everything
+    cull: Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, dict]] | None = None
+    tree: dict | None = None  # the scene's named parts the panel lists as a tree (viewer/tree_panel.py)
 
     @property
     def n_triangles(self) -> int:
@@ -198,6 +206,9 @@ class Scene:
     Params: ClassVar[type]
     presets: ClassVar[dict[str, dict[str, dict[str, Any]]]] = {"default": {}}
     """Gallery presets: name -> {section: {key: value}}; the golden cases refer to them too."""
+    unframed_presets: ClassVar[tuple[str, ...]] = ()
+    """Presets whose camera is inside the scene on purpose (a view from among the trees), so their
+    pictures do not frame everything they draw."""
     point_editing: ClassVar[bool] = False
     """The panel offers "add point" / "remove point" (add_point, remove_point)."""
 

@@ -1,0 +1,207 @@
+"""The scenegraph scene (issue 15): the issue's commands, the world mesh it draws, culling that
+never changes a pixel, GPU picks that name the node a CPU ray names, edits and selection."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+
+import numpy as np
+import pytest
+
+from geometry.scene_graph import example
+from geometry.scene_graph.flatten import flatten
+from geometry.scene_graph.raypick import camera_ray, ray_pick
+from test_cli import run
+from viewer.errors import SettingsError
+from viewer.renderer import Renderer
+from geometry.scene_graph.flatten import face_runs
+from viewer.scenes.scenegraph import SceneGraphParams, SceneGraphScene, base_graph
+from viewer.settings import Settings
+
+
+def _params(**values) -> SceneGraphParams:
+    return dataclasses.replace(SceneGraphParams(), **values)
+
+
+@pytest.mark.parametrize("argv", [
+    ["render", "scenegraph", "--set", "scenegraph.example=table"],
+    ["render", "scenegraph", "--set", "scenegraph.example=solar", "--set", "scenegraph.time=3.5"],
+])
+def test_the_issue_s_render_commands_work_verbatim(capsys, tmp_path, argv):
+    out = tmp_path / "t.png"
+    code, _, err = run(capsys, *argv, "--size", "96x96", "--out", str(out))
+    assert code == 0, err
+    assert out.exists()
+
+
+def test_the_issue_s_pick_command_prints_the_node_path(capsys):
+    code, out, err = run(capsys, "pick", "scenegraph", "--at", "400,300", "--set", "scenegraph.example=table")
+    assert code == 0, err
+    answer = json.loads(out.strip().splitlines()[-1])
+    assert answer["node"].startswith("WORLD/")
+    assert answer["ray"]["node"] == answer["node"]
+    assert np.allclose(answer["ray"]["position"], answer["position"], atol=2e-3)
+
+
+@pytest.mark.parametrize("name", ["table", "solar", "robot"])
+def test_the_world_mesh_is_every_mesh_node_transformed(name):
+    graph = example(name)
+    flat = flatten(graph)
+    assert len(flat.faces) == sum(graph.meshes[graph.mesh_of(i)].n_faces for i in flat.mesh_nodes)
+    world = graph.world_all()
+    for i in flat.mesh_nodes:  # each face's corners are its node's mesh's corners, moved by its world matrix
+        rows = np.flatnonzero(flat.face_node == i)
+        mesh = graph.meshes[graph.mesh_of(int(i))]
+        local = mesh.positions[mesh.faces[flat.local_face[rows]]]  # (k, 3, 3)
+        expected = local @ world[i][:3, :3].T + world[i][:3, 3]
+        got = flat.positions[flat.faces[rows]]
+        assert np.allclose(np.sort(got, axis=1), np.sort(expected, axis=1), atol=1e-12)
+
+
+def test_each_mesh_node_is_one_run_of_faces_in_drawing_order():
+    graph = example("table")
+    flat = flatten(graph)
+    assert np.array_equal(flat.face_start, np.concatenate([[0], np.cumsum(flat.face_count)[:-1]]))
+    for node, first, count in zip(flat.mesh_nodes, flat.face_start, flat.face_count):
+        assert (flat.face_node[first:first + count] == node).all()
+        assert np.array_equal(flat.local_face[first:first + count], np.arange(count))
+
+
+def test_face_runs_merge_consecutive_visible_nodes():
+    start, count = np.array([0, 5, 7, 20]), np.array([5, 2, 13, 1])
+    runs = face_runs(np.array([True, True, False, True]), start, count)
+    assert runs.tolist() == [[0, 7], [20, 1]]
+    assert face_runs(np.zeros(4, bool), start, count).shape == (0, 2)
+
+
+def _settings(camera=None, **values) -> Settings:
+    s = Settings.default("scenegraph")
+    s = dataclasses.replace(s, params=_params(**values))
+    s = dataclasses.replace(s, render=dataclasses.replace(s.render, width=160, height=120, samples=1))
+    if camera:
+        s = dataclasses.replace(s, camera=dataclasses.replace(s.camera, **camera))
+    return s
+
+
+def test_culling_never_changes_a_pixel_and_culls_something(offscreen):
+    culled_any = False
+    views = [dict(azimuth=a, elevation=e, distance=d) for a, e, d in
+             [(30, 25, 1.0), (120, 10, 0.35), (250, 40, 0.2), (0, 5, 0.15), (200, -10, 0.5)]]
+    for cam in views:
+        on = _settings(cam, example="forest", trees=900, culling=True)
+        off = _settings(cam, example="forest", trees=900, culling=False)
+        image_on, stats = offscreen.render(on)
+        image_off, _ = offscreen.render(off)
+        assert np.array_equal(image_on, image_off), cam
+        drawn, culled = (int(x.replace(",", "")) for x in stats["nodes drawn / culled"].split(" (")[0].split(" / "))
+        culled_any |= culled > 0
+    assert culled_any
+
+
+@pytest.mark.parametrize("name", ["table", "solar", "robot", "forest"])
+def test_gpu_picks_name_the_node_a_cpu_ray_names(offscreen, name):
+    """On 64 x 64 pixels: the node under each covered pixel by the id buffer equals the node the
+    exact CPU ray pick through the hierarchy finds (>= 99.5 %: edge pixels may round apart)."""
+    settings = _settings(example=name, trees=400)
+    settings = dataclasses.replace(settings, render=dataclasses.replace(settings.render, width=64, height=64))
+    mesh = offscreen.build(settings)
+    try:
+        ids, _ = offscreen.picker().pick_all(mesh, settings.display, settings.camera, (64, 64))
+        view, proj = Renderer.matrices(mesh, settings.display, settings.camera, (0, 0, 64, 64))
+    finally:
+        mesh.release()
+    graph, _, _ = base_graph(settings.params)
+    flat = flatten(graph)
+    inv = np.linalg.inv((view.astype(np.float64) @ proj.astype(np.float64)).T)
+    covered = agree = 0
+    for y, x in zip(*np.nonzero(ids >= 0)):
+        origin, direction = camera_ray(inv, x + 0.5, y + 0.5, 64, 64)
+        hit = ray_pick(graph, origin, direction)
+        covered += 1
+        agree += hit is not None and hit.node == int(flat.face_node[ids[y, x]])
+    assert covered > 100
+    assert agree / covered >= 0.995, (agree, covered)
+
+
+def test_edits_move_exactly_the_edited_subtree():
+    base = SceneGraphScene().build(_params())
+    moved = SceneGraphScene().build(_params(edits="lampArm: r=0,45,0"))
+    graph, _, _ = base_graph(_params())
+    flat = flatten(graph)
+    arm = graph.find("lampArm")
+    inside = np.isin(flat.vertex_node, graph.subtree(arm))
+    assert np.array_equal(base.positions[~inside], moved.positions[~inside])
+    assert not np.allclose(base.positions[inside], moved.positions[inside])
+    assert moved.info["edited"].endswith("/lampArm")
+
+
+def test_selection_shows_path_matrices_and_bounds():
+    g = SceneGraphScene().build(_params(node="lampArm"))
+    assert g.info["selected"].startswith("WORLD/") and g.info["selected"].endswith("/lampArm")
+    assert "world matrix" in g.info and "subtree box" in g.info
+    assert g.tree["selected"]["path"] == g.info["selected"]
+    graph, _, _ = base_graph(_params())
+    arm = graph.find("lampArm")
+    assert np.allclose(g.tree["selected"]["parent_world"] @ graph.local_matrix(arm), g.tree["selected"]["world"])
+    assert any(row[4] for row in g.tree["rows"])
+
+
+@pytest.mark.parametrize("values, words", [
+    (dict(node="noSuchNode"), "scenegraph.node"),
+    (dict(edits="noSuchNode: t=0,0,1"), "scenegraph.edits"),
+    (dict(edits="lampArm t=0,0,1"), "scenegraph.edits entry 1"),
+    (dict(file="/nonexistent/scene.gltf"), "scenegraph.file"),
+])
+def test_bad_settings_say_which_key(values, words):
+    with pytest.raises((SettingsError,)) as err:
+        SceneGraphScene().build(_params(**values))
+    assert words in str(err.value)
+
+
+def test_bounds_overlay_colours_each_depth_and_names_the_ends():
+    g = SceneGraphScene().build(_params(bounds="boxes"))
+    graph, _, _ = base_graph(_params())
+    deepest = int(graph.depth.max())
+    assert len(g.lines) == deepest + 1  # every depth has a box in the table
+    assert len({line.color for line in g.lines}) == deepest + 1
+    assert [line.label for line in g.lines if line.label] == ["depth 0 boxes (the root's)", f"depth {deepest} boxes"]
+    # the root's box encloses every vertex of the world mesh
+    lo, hi = g.lines[0].positions.min(axis=0), g.lines[0].positions.max(axis=0)
+    assert (g.positions >= lo - 1e-12).all() and (g.positions <= hi + 1e-12).all()
+
+
+def _trimesh_scene(path):
+    import trimesh
+
+    scene = trimesh.Scene()
+    scene.add_geometry(trimesh.creation.box((1, 1, 1)), node_name="base", geom_name="box")
+    scene.add_geometry(trimesh.creation.icosphere(1), node_name="ball", geom_name="ico", parent_node_name="base",
+                       transform=trimesh.transformations.translation_matrix((0, 2, 0)))
+    scene.export(path)
+    return scene
+
+
+@pytest.mark.parametrize("suffix", [".glb", ".gltf"])
+def test_a_gltf_file_from_another_tool_is_shown_z_up(tmp_path, suffix):
+    path = tmp_path / f"scene{suffix}"
+    _trimesh_scene(path)
+    g = SceneGraphScene().build(_params(file=str(path)))
+    graph, _, name = base_graph(_params(file=str(path)))
+    assert name == "scene" and graph.find("ball") > 0
+    assert g.n_triangles == 12 + 80
+    ball = np.isin(np.arange(len(g.positions)), np.unique(g.draws[0].indices.reshape(-1, 3)[12:]))
+    # y-up in the file (the ball 2 above the box along y) is z-up in the view
+    assert g.positions[ball][:, 2].mean() == pytest.approx(2.0, abs=1e-9)
+    assert abs(g.positions[ball][:, 1].mean()) < 1e-9
+    flat = SceneGraphScene().build(_params(file=str(path), up="z"))
+    assert flat.positions[ball][:, 1].mean() == pytest.approx(2.0, abs=1e-9)
+
+
+def test_a_broken_gltf_file_is_one_clear_error(capsys, tmp_path):
+    bad = tmp_path / "bad.glb"
+    bad.write_bytes(b"glTF\x02\x00\x00\x00garbage")
+    out = tmp_path / "x.png"
+    code, _, err = run(capsys, "render", "scenegraph", "--set", f"scenegraph.file={bad}", "--out", str(out))
+    assert code == 2 and str(bad) in err and len(err.strip().splitlines()) == 1
+    assert not out.exists()
