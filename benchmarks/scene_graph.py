@@ -14,6 +14,9 @@ Möller–Trumbore over all 1M world-space triangles, no hierarchy), to show wha
 trimesh's ray picking needs rtree or embree (neither installed here); pyrender is skipped
 (`pip install pyrender` has no wheel offline, and its node poses need a GL context to matter).
 
+Part 3, frame times of the 10,000-tree forest seen from among the trees: culling on and off,
+instanced and as one world-space mesh (offscreen, the window's renderer).
+
     .venv/bin/python benchmarks/scene_graph.py [--repeat 31]
 Ratios are the point, not the absolute numbers: the CPU is printed with them.
 """
@@ -190,6 +193,43 @@ def part2(repeat: int) -> None:
           "pyrender: skipped (no offline wheel)")
 
 
+def part3(repeat: int) -> None:
+    """Frame times of the 10,000-tree forest from among the trees (the forest-inside preset, where
+    the frustum leaves about 40 % of the trees out), 1280x720, no MSAA, as the window draws a
+    moving view: culling on and off, instanced and as one world-space mesh. The four kinds of
+    frame alternate, so a noisy machine hits each alike."""
+    from viewer.offscreen import OffscreenRenderer
+    from viewer.settings import Settings
+
+    renderer = OffscreenRenderer(None)
+    kinds = [(c, i) for i in (True, False) for c in (True, False)]
+    meshes, times = {}, {k: [] for k in kinds}
+    base = Settings.preset("scenegraph", "forest-inside").with_values("render", width=1280, height=720, samples=0)
+    for culling, instancing in kinds:
+        s = base.with_values("scenegraph", culling=culling, instancing=instancing)
+        meshes[(culling, instancing)] = (renderer.build(s), s)
+    for _ in range(max(repeat // 4, 3)):
+        for kind in kinds:
+            mesh, s = meshes[kind]
+            renderer.draw(mesh, s)  # the first of each pair warms the caches; the second is timed
+            t0 = time.perf_counter()
+            renderer.draw(mesh, s)
+            times[kind].append((time.perf_counter() - t0) * 1e3)
+    floor = np.median(times[(False, False)])
+    print(f"\nPart 3: frame time, forest of 10,000 trees (400,000 triangles) from among the trees, 1280x720, "
+          f"median of {len(times[kinds[0]])} ({renderer.backend}; a frame includes reading the image back)\n")
+    print("| drawing | culling | ms | fps | / world mesh without culling |")
+    print("|---|---|---|---|---|")
+    for culling, instancing in kinds:
+        ms = np.median(times[(culling, instancing)])
+        stats = meshes[(culling, instancing)][0].stats.get("nodes drawn / culled", "")
+        print(f"| {'instanced' if instancing else 'world mesh'} | {'on: ' + stats.split(' (')[0] if culling else 'off'} "
+              f"| {ms:.1f} | {1e3 / ms:.0f} | {ms / floor:.2f} |")
+    for mesh, _ in meshes.values():
+        mesh.release()
+    renderer.release()
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=31)
@@ -197,6 +237,7 @@ def main() -> None:
     print(f"CPU: {cpu_name()}\n")
     part1(args.repeat)
     part2(args.repeat)
+    part3(args.repeat)
 
 
 if __name__ == "__main__":

@@ -104,7 +104,7 @@ def test_settings_file_without_a_scene_and_the_default_name(capsys, tmp_path, mo
 @pytest.mark.parametrize("argv, words", [
     (["export", "curve"], ["nothing to export", "'curve'", "2D view", "any scene but curve"]),
     (["export", "terrain", "--set", "terrain.view=profile"], ["nothing to export", "'terrain'", "view=surface"]),
-    (["export", "shapes", "--out", "{tmp}/m.stl"], ["m.stl", "'.stl' is not a mesh format", "valid: .obj"]),
+    (["export", "shapes", "--out", "{tmp}/m.stl"], ["m.stl", "'.stl' is not a format tessera writes", "valid: .obj"]),
     (["export", "shapes", "--out", "{tmp}/m"], ["no extension", "valid: .obj"]),
     (["export", "shapes", "--out", ""], ["--out is empty", "mesh.obj"]),
     (["export"], ["export needs a scene name or --settings FILE"]),
@@ -129,7 +129,7 @@ def test_a_refused_export_keeps_the_file_that_was_there(capsys, tmp_path):
     code, _, err = run(capsys, "export", "curve", "--out", str(out))
     assert code == 2 and "nothing to export" in one_error_line(err)
     assert out.read_bytes() == b"# mine\n" and os.listdir(tmp_path) == ["m.obj"]
-    with pytest.raises(ExportError, match="not a mesh format"):
+    with pytest.raises(ExportError, match="not a format tessera writes"):
         export_mesh(Settings.default("shapes"), tmp_path / "m.ply")
     code, _, _ = run(capsys, "export", "shapes", "--out", str(out))  # a good one replaces it
     assert code == 0 and read_obj(out).n_faces == 12 and os.listdir(tmp_path) == ["m.obj"]

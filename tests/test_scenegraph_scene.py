@@ -84,19 +84,47 @@ def _settings(camera=None, **values) -> Settings:
     return s
 
 
-def test_culling_never_changes_a_pixel_and_culls_something(offscreen):
+VIEWS = [dict(azimuth=a, elevation=e, distance=d) for a, e, d in
+         [(30, 25, 1.0), (120, 10, 0.35), (250, 40, 0.2), (0, 5, 0.15), (200, -10, 0.5)]]
+
+
+def _culled(stats) -> int:
+    return int(stats["nodes drawn / culled"].split(" (")[0].split(" / ")[1].replace(",", ""))
+
+
+@pytest.mark.parametrize("instancing", [True, False])
+def test_culling_never_changes_a_pixel_and_culls_something(offscreen, instancing):
     culled_any = False
-    views = [dict(azimuth=a, elevation=e, distance=d) for a, e, d in
-             [(30, 25, 1.0), (120, 10, 0.35), (250, 40, 0.2), (0, 5, 0.15), (200, -10, 0.5)]]
-    for cam in views:
-        on = _settings(cam, example="forest", trees=900, culling=True)
-        off = _settings(cam, example="forest", trees=900, culling=False)
+    for cam in VIEWS:
+        on = _settings(cam, example="forest", trees=900, culling=True, instancing=instancing)
+        off = _settings(cam, example="forest", trees=900, culling=False, instancing=instancing)
         image_on, stats = offscreen.render(on)
         image_off, _ = offscreen.render(off)
         assert np.array_equal(image_on, image_off), cam
-        drawn, culled = (int(x.replace(",", "")) for x in stats["nodes drawn / culled"].split(" (")[0].split(" / "))
-        culled_any |= culled > 0
+        culled_any |= _culled(stats) > 0
     assert culled_any
+
+
+@pytest.mark.parametrize("name", ["table", "solar", "robot", "forest"])
+def test_instanced_drawing_draws_what_the_world_mesh_draws(offscreen, name):
+    """The same pixels (to rounding: the GPU multiplies the model matrix, numpy did before) and
+    the same pick ids, face for face, drawn instanced or as one world-space mesh."""
+    for cam in VIEWS[:3]:
+        a, b = (_settings(cam, example=name, trees=400, instancing=i, node="WORLD") for i in (True, False))
+        image_a, _ = offscreen.render(a)
+        image_b, _ = offscreen.render(b)
+        differ = (np.abs(image_a.astype(int) - image_b.astype(int)).max(axis=-1) > 16).mean()
+        assert differ < 0.002, (cam, differ)
+        ids = []
+        for s in (a, b):
+            mesh = offscreen.build(s)
+            try:
+                ids.append(offscreen.picker().pick_all(mesh, s.display, s.camera, (160, 120))[0])
+            finally:
+                mesh.release()
+        covered = (ids[0] >= 0) | (ids[1] >= 0)
+        assert covered.sum() > 100
+        assert (ids[0] == ids[1])[covered].mean() > 0.995
 
 
 @pytest.mark.parametrize("name", ["table", "solar", "robot", "forest"])
@@ -125,15 +153,15 @@ def test_gpu_picks_name_the_node_a_cpu_ray_names(offscreen, name):
 
 
 def test_edits_move_exactly_the_edited_subtree():
-    base = SceneGraphScene().build(_params())
-    moved = SceneGraphScene().build(_params(edits="lampArm: r=0,45,0"))
+    base = SceneGraphScene().build(_params()).source.get_mesh()  # the world mesh
+    moved = SceneGraphScene().build(_params(edits="lampArm: r=0,45,0")).source.get_mesh()
     graph, _, _ = base_graph(_params())
     flat = flatten(graph)
     arm = graph.find("lampArm")
     inside = np.isin(flat.vertex_node, graph.subtree(arm))
     assert np.array_equal(base.positions[~inside], moved.positions[~inside])
     assert not np.allclose(base.positions[inside], moved.positions[inside])
-    assert moved.info["edited"].endswith("/lampArm")
+    assert SceneGraphScene().build(_params(edits="lampArm: r=0,45,0")).info["edited"].endswith("/lampArm")
 
 
 def test_selection_shows_path_matrices_and_bounds():
@@ -168,7 +196,8 @@ def test_bounds_overlay_colours_each_depth_and_names_the_ends():
     assert [line.label for line in g.lines if line.label] == ["depth 0 boxes (the root's)", f"depth {deepest} boxes"]
     # the root's box encloses every vertex of the world mesh
     lo, hi = g.lines[0].positions.min(axis=0), g.lines[0].positions.max(axis=0)
-    assert (g.positions >= lo - 1e-12).all() and (g.positions <= hi + 1e-12).all()
+    world = g.source.get_mesh().positions
+    assert (world >= lo - 1e-12).all() and (world <= hi + 1e-12).all()
 
 
 def _trimesh_scene(path):
@@ -190,12 +219,13 @@ def test_a_gltf_file_from_another_tool_is_shown_z_up(tmp_path, suffix):
     graph, _, name = base_graph(_params(file=str(path)))
     assert name == "scene" and graph.find("ball") > 0
     assert g.n_triangles == 12 + 80
-    ball = np.isin(np.arange(len(g.positions)), np.unique(g.draws[0].indices.reshape(-1, 3)[12:]))
+    world = g.source.get_mesh()
+    ball = np.isin(np.arange(world.n_vertices), np.unique(world.faces[12:]))
     # y-up in the file (the ball 2 above the box along y) is z-up in the view
-    assert g.positions[ball][:, 2].mean() == pytest.approx(2.0, abs=1e-9)
-    assert abs(g.positions[ball][:, 1].mean()) < 1e-9
-    flat = SceneGraphScene().build(_params(file=str(path), up="z"))
-    assert flat.positions[ball][:, 1].mean() == pytest.approx(2.0, abs=1e-9)
+    assert world.positions[ball][:, 2].mean() == pytest.approx(2.0, abs=1e-9)
+    assert abs(world.positions[ball][:, 1].mean()) < 1e-9
+    as_is = SceneGraphScene().build(_params(file=str(path), up="z")).source.get_mesh()
+    assert as_is.positions[ball][:, 1].mean() == pytest.approx(2.0, abs=1e-9)
 
 
 def test_a_broken_gltf_file_is_one_clear_error(capsys, tmp_path):
@@ -205,3 +235,25 @@ def test_a_broken_gltf_file_is_one_clear_error(capsys, tmp_path):
     code, _, err = run(capsys, "render", "scenegraph", "--set", f"scenegraph.file={bad}", "--out", str(out))
     assert code == 2 and str(bad) in err and len(err.strip().splitlines()) == 1
     assert not out.exists()
+
+
+@pytest.mark.parametrize("suffix", [".glb", ".gltf"])
+def test_export_writes_the_scene_as_gltf_and_it_loads_back_the_same(capsys, tmp_path, suffix):
+    out = tmp_path / f"table{suffix}"
+    edits = "lampArm: r=0,-70,0"
+    code, printed, err = run(capsys, "export", "scenegraph", "--set", f"scenegraph.edits={edits}", "--out", str(out))
+    assert code == 0, err
+    assert "12 nodes" in printed
+    original = SceneGraphScene().build(_params(edits=edits))
+    loaded = SceneGraphScene().build(_params(file=str(out), up="z"))  # our examples are z-up already
+    a, b = original.source.get_mesh(), loaded.source.get_mesh()
+    assert b.n_faces == a.n_faces
+    assert np.allclose(np.sort(b.positions, axis=0), np.sort(a.positions, axis=0), atol=1e-6)
+    graph, _, _ = base_graph(_params(file=str(out)))
+    assert graph.find("lampArm") >= 0 and graph.path(graph.find("lampArm")).endswith("/lampBase/lampArm")
+
+
+def test_export_of_a_scene_without_a_graph_to_gltf_is_refused(capsys, tmp_path):
+    out = tmp_path / "sphere.glb"
+    code, _, err = run(capsys, "export", "sphere", "--out", str(out))
+    assert code == 2 and "no scene graph" in err and not out.exists()

@@ -6,12 +6,14 @@ from __future__ import annotations
 import json
 import sys
 import time
+from pathlib import Path
 
 from viewer.cli_args import backend_of, given_out, parse_at, parse_frames, settings_from_args
 
 
 def cmd_export(args) -> int:
-    from viewer.export import check_mesh_path, default_export_name, mesh_summary, scene_source, write_mesh
+    from viewer.export import (SCENE_FORMATS, check_mesh_path, default_export_name, mesh_summary, scene_source,
+                               write_mesh, write_scene)
     from viewer.images import check_output
 
     settings = settings_from_args(args)
@@ -20,6 +22,11 @@ def cmd_export(args) -> int:
         check_output(check_mesh_path(given))  # refused before the build, not after it
     t0 = time.perf_counter()
     source = scene_source(settings)
+    if given is not None and Path(given).suffix.lower() in SCENE_FORMATS:
+        out, summary = write_scene(source, given, settings.scene)
+        ms = (time.perf_counter() - t0) * 1e3
+        print(f"{out}: {settings.scene} scene {source.name} ({ms:.0f} ms): {summary}")
+        return 0
     mesh = source.get_mesh()
     out = write_mesh(mesh, given or default_export_name(settings, source))
     ms = (time.perf_counter() - t0) * 1e3

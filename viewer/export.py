@@ -26,6 +26,7 @@ if TYPE_CHECKING:
     from viewer.settings import Settings
 
 MESH_FORMATS = (".obj",)
+SCENE_FORMATS = (".gltf", ".glb")  # a scene graph as itself (Source.writers): the scenegraph scene
 # where a scene has no mesh (Source None): say which views do have one
 _WHAT_HAS_ONE = "export takes the mesh of a 3D view: any scene but curve, terrain with view=surface"
 
@@ -35,13 +36,28 @@ class ExportError(TesseraError):
 
 
 def check_mesh_path(path: str | Path) -> Path:
-    """`path` if its extension names a mesh format tessera writes (.obj), else ExportError."""
+    """`path` if its extension names a format tessera writes (.obj; .gltf and .glb for scenes
+    that have a scene graph), else ExportError."""
     path = Path(path)
     ext = path.suffix.lower()
-    if ext not in MESH_FORMATS:
+    if ext not in MESH_FORMATS + SCENE_FORMATS:
         what = f"extension {path.suffix!r}" if ext else "no extension"
-        raise ExportError(f"{path}: {what} is not a mesh format tessera writes; valid: {', '.join(MESH_FORMATS)}")
+        raise ExportError(f"{path}: {what} is not a format tessera writes; valid: "
+                          f"{', '.join(MESH_FORMATS)} (any mesh), {', '.join(SCENE_FORMATS)} (the scenegraph scene)")
     return path
+
+
+def write_scene(source: Source, path: str | Path, scene: str) -> tuple[Path, str]:
+    """The scene itself as `path` (.gltf / .glb: the scene graph), through the Source's writer;
+    (the path, what it wrote)."""
+    from viewer.images import check_output
+
+    path = check_output(check_mesh_path(path))
+    writer = source.writers.get(path.suffix.lower())
+    if writer is None:
+        raise ExportError(f"{path}: scene {scene!r} has no scene graph to write as {path.suffix}; "
+                          f"{', '.join(SCENE_FORMATS)} are for the scenegraph scene (an .obj takes any mesh)")
+    return path, writer(path)
 
 
 def scene_source(settings: Settings, geometry=None) -> Source:

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import moderngl
 import numpy as np
 
+from viewer.instancing import InstanceBuffers
 from viewer.legend import legend_entries, legend_image
 from viewer.scenes.base import CURVE_MAX_POINTS, GpuCurve, Lines, SceneGeometry
 
@@ -60,8 +61,10 @@ class GpuMesh:
         self.ctx = ctx
         self._vaos = _Vaos(ctx)
         positions = np.asarray(geometry.positions).reshape(-1, 3)
-        self.has_colors = geometry.colors is not None
-        columns = [positions, geometry.normals] + ([geometry.colors] if self.has_colors else [])
+        self.vertex_colors = geometry.colors is not None
+        self.instanced = InstanceBuffers(ctx, geometry.instances) if geometry.instances is not None else None
+        self.has_colors = self.vertex_colors or self.instanced is not None  # instances bring their own
+        columns = [positions, geometry.normals] + ([geometry.colors] if self.vertex_colors else [])
         interleaved = np.empty((len(positions), 3 * len(columns)), dtype=np.float32)  # one copy, no hstack
         for k, column in enumerate(columns):
             interleaved[:, 3 * k : 3 * k + 3] = np.asarray(column).reshape(-1, 3)
@@ -128,7 +131,7 @@ class GpuMesh:
             # A variant that never reads the normal (facet shading) or the color has it optimised
             # away: skip those bytes.
             fmt, names = ["3f"], ["in_position"]
-            for attr in ("in_normal", "in_color") if self.has_colors else ("in_normal",):
+            for attr in ("in_normal", "in_color") if self.vertex_colors else ("in_normal",):
                 fmt.append("3f" if attr in program else "3x4")
                 names += [attr] if attr in program else []
             layout = (self.vbo, " ".join(fmt), *names)
@@ -136,11 +139,32 @@ class GpuMesh:
 
         return self._vaos.get(program, "mesh", make)
 
+    def _instanced_vao(self, program: moderngl.Program, k: int) -> moderngl.VertexArray:
+        """Draw k's VAO: the mesh's vertices, and its instances' attributes (viewer/instancing.py)."""
+        def make():
+            fmt, names = ["3f"], ["in_position"]
+            fmt.append("3f" if "in_normal" in program else "3x4")
+            names += ["in_normal"] if "in_normal" in program else []
+            layouts = [(self.vbo, " ".join(fmt), *names), self.instanced.layout(k, program)]
+            return self.ctx.vertex_array(program, layouts, index_buffer=self.ibo, index_element_size=4)
+
+        return self._vaos.get(program, ("instances", k), make)
+
+    def _draw_instanced(self, program: moderngl.Program) -> None:
+        for k, r in enumerate(self.ranges):
+            if self.instanced.counts[k]:
+                self._instanced_vao(program, k).render(r.mode, vertices=r.count, first=r.first,
+                                                       instances=self.instanced.counts[k])
+
     def set_view(self, view, proj, cull: bool = True) -> None:
         """Cull for this frame's matrices, when the scene culls (viewer/scenes/scenegraph.py): the
         draws that follow render only the runs of triangles it keeps, and the stats say how many
         nodes it drew and culled. `cull=False` (the pick pass) draws everything."""
         self._runs = None
+        if self.instanced is not None:
+            self.instanced.set_view(view, proj, cull)
+            self.stats.update(self.instanced.stats)
+            return
         if self.cull is None or not cull or not self.ranges:
             return
         runs, stats = self.cull(view, proj)
@@ -155,6 +179,9 @@ class GpuMesh:
         """One GL draw call per range; `draw_id` (a uniform) is set to the range's number when given."""
         if not self.ranges:
             return
+        if self.instanced is not None:
+            self._draw_instanced(program)
+            return
         vao = self.vao(program)
         for i, r in enumerate(self._frame_ranges()):
             if draw_id is not None:
@@ -164,6 +191,9 @@ class GpuMesh:
     def draw_numbered(self, program: moderngl.Program, first_triangle) -> None:
         """Like draw(), setting the uniform `first_triangle` to the number of triangles drawn by
         the calls before (gl_PrimitiveID restarts at 0 in each call; see viewer/selection.py)."""
+        if self.instanced is not None:  # each instance carries the number of its first face
+            self._draw_instanced(program)
+            return
         vao = self.vao(program)
         if self._runs is not None:  # runs of one triangle list: a run starts at its own triangle
             for r in self._runs:
@@ -209,7 +239,12 @@ class GpuMesh:
         if self._elements is None and self.source is not None and self.source.drawn and self.ranges:
             from viewer.selection import Elements  # the inspector's tables: only for meshes picked
 
-            self._elements = Elements(self.source, self.draws)
+            draws = self.draws
+            if self.instanced is not None:  # picks number the world mesh's faces
+                from viewer.scenes.base import Draw
+
+                draws = [Draw("triangles", self.instanced.instances.world_faces())]
+            self._elements = Elements(self.source, draws)
         return self._elements
 
     def quantity_names(self) -> tuple[str, ...]:
@@ -218,7 +253,8 @@ class GpuMesh:
             from geometry.quantities import STANDARD_NAMES
 
             names = ()
-            if self.source is not None and self.source.drawn and self.ranges:
+            # an instanced mesh has no drawn vertex per world vertex to colour
+            if self.source is not None and self.source.drawn and self.ranges and self.instanced is None:
                 names = STANDARD_NAMES + tuple(q.name for q in (self.source.quantities() if self.source.quantities else ()))
             self._quantity_names = names
         return self._quantity_names
@@ -269,6 +305,8 @@ class GpuMesh:
         for _, texture, _ in self._quantities.values():
             texture.release()
         self._quantities = {}
+        if self.instanced is not None:
+            self.instanced.release()
         for buf in [self.vbo, self.ibo, self.patch_vbo, *(b for _, b in self.lines), *(b for _, b in self.curves)]:
             if buf is not None:
                 buf.release()

@@ -48,14 +48,14 @@ class Picker:
         fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
         view, proj = self.renderer.matrices(mesh, display, cam, (0, 0, w, h))
         if mesh.ranges:
-            prog = self.renderer.program("pick.glsl")
+            prog = self.renderer.program("pick.glsl", **({"INSTANCED": 1} if mesh.instanced is not None else {}))
         else:  # GPU patches: the patch and its (u, v), tessellated as the picture is
             prog = self.renderer.program("patch.glsl", PATCH_STAGES, PICK=1)
         prog["u_view"].write(view.astype(np.float32).tobytes())
         prog["u_proj"].write(proj.astype(np.float32).tobytes())
         if mesh.ranges:
             mesh.set_view(view, proj)  # culled as the picture is: what the cull skips is off screen
-            mesh.draw_numbered(prog, prog["u_first_triangle"])
+            mesh.draw_numbered(prog, prog["u_first_triangle"] if "u_first_triangle" in prog else None)
         else:
             prog["u_level"].value = float(mesh.patches.level)
             mesh.draw_patches(prog, (mesh.patches.level + 1) ** 2, prog["u_first_triangle"])

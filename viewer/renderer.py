@@ -55,6 +55,8 @@ class Renderer:
         defines = {"COLOR_MODE": color_mode, "QUANTITY_ROW": QUANTITY_ROW}
         if mesh.flat:
             defines["FLAT"] = 1
+        if mesh.instanced is not None and not patches:
+            defines["INSTANCED"] = 1
         stages = ["vertex_shader", "fragment_shader"]
         if patches:
             stages[1:1] = ["tess_control_shader", "tess_evaluation_shader"]
@@ -97,7 +99,7 @@ class Renderer:
             _set(prog, u_level=float(mesh.patches.level), **surface)
             mesh.draw_patches(prog, (mesh.patches.level + 1) ** 2)
 
-        if display.normal_vectors and mesh.ranges:
+        if display.normal_vectors and mesh.ranges and mesh.instanced is None:
             lines = self.program("normals.glsl")
             _set(lines, u_view=view, u_proj=proj, u_flat=mesh.flat, u_line_color=NORMAL_COLOR,
                  u_length=display.normal_length * mesh.radius)

@@ -50,20 +50,45 @@ def _render_form(mesh):
     return p, f, vn, np.arange(len(p))
 
 
-def flatten(graph, world: np.ndarray | None = None) -> Flattened:
-    """All mesh nodes of `graph` in world space (`world`: the graph's world matrices, (N, 4, 4),
-    when the caller has them)."""
-    world = graph.world_all() if world is None else world
+@dataclass
+class Block:
+    """One mesh and the nodes that draw it, as the world mesh lays them out: its faces for the
+    k-th node are faces first_face + k F ... first_face + (k + 1) F - 1 of the world mesh."""
+
+    key: str
+    nodes: np.ndarray  # (K,) in depth-first order
+    positions: np.ndarray  # the mesh's render form, in its own space
+    faces: np.ndarray
+    normals: np.ndarray
+    vertex_of: np.ndarray  # render-form vertex -> the mesh's vertex (a flat split repeats them)
+    first_face: int
+    first_vertex: int
+
+
+def layout(graph) -> list[Block]:
+    """The world mesh's layout, mesh by mesh (the first drawn first), each mesh's nodes depth
+    first: what flatten() fills in, and what instanced drawing numbers its faces by, so that a
+    picked face means the same either way."""
     order = graph.preorder()[0]
     instances = graph.mesh_instances()  # mesh key -> its nodes
     position = np.empty(graph.n_nodes, np.int64)
     position[order] = np.arange(len(order))
-    colors_all = graph.colors()
-    blocks = []
-    for key in sorted(instances, key=lambda k: position[instances[k]].min()):  # first drawn first
+    blocks, f0, v0 = [], 0, 0
+    for key in sorted(instances, key=lambda k: position[instances[k]].min()):
         nodes = np.asarray(instances[key], np.int64)
         nodes = nodes[np.argsort(position[nodes], kind="stable")]
-        blocks.append((nodes, _render_form(graph.meshes[key])))
+        p, f, n, vertex_of = _render_form(graph.meshes[key])
+        blocks.append(Block(key, nodes, p, f, n, vertex_of, f0, v0))
+        f0, v0 = f0 + len(nodes) * len(f), v0 + len(nodes) * len(p)
+    return blocks
+
+
+def flatten(graph, world: np.ndarray | None = None, blocks: list[Block] | None = None) -> Flattened:
+    """All mesh nodes of `graph` in world space (`world`: the graph's world matrices, (N, 4, 4),
+    and `blocks` its layout, when the caller has them)."""
+    world = graph.world_all() if world is None else world
+    colors_all = graph.colors()
+    blocks = [(b.nodes, (b.positions, b.faces, b.normals, b.vertex_of)) for b in (blocks or layout(graph))]
     n_verts = [len(nodes) * len(form[0]) for nodes, form in blocks]
     n_faces = [len(nodes) * len(form[1]) for nodes, form in blocks]
     V, F = sum(n_verts), sum(n_faces)

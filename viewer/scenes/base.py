@@ -97,11 +97,30 @@ class Source:
     fields: Callable[[str, int], dict] | None = None
     # (origin, direction) of a world-space ray -> what an exact CPU ray pick finds (a dict for the JSON), or None
     ray: Callable[[np.ndarray, np.ndarray], dict | None] | None = None
+    # the scene itself in a richer format than its mesh: extension -> writer(path) -> what it wrote
+    # (the scene graph's glTF)
+    writers: dict[str, Callable[[Any], Any]] = field(default_factory=dict)
 
     def get_mesh(self):
         if callable(self.mesh):
             self.mesh = self.mesh()
         return self.mesh
+
+
+@dataclass
+class Instances:
+    """Instanced drawing (the scene graph's shared meshes): draw k of the scene's draws once per
+    node, placed by the node's world matrix and coloured by its colour. The faces of draw k's
+    j-th node are numbered first_face[k][j] + f in the world mesh that picking and export see
+    (Source.mesh), so a pick means the same as with that mesh drawn whole."""
+
+    models: list[np.ndarray]  # per draw, (K, 4, 4) world matrices (column vectors)
+    colors: list[np.ndarray]  # per draw, (K, 3)
+    nodes: list[np.ndarray]  # per draw, (K,) the node of each instance
+    first_face: list[np.ndarray]  # per draw, (K,) in the world mesh
+    world_faces: Callable[[], np.ndarray]  # the world mesh's faces (F, 3), made on first use (a pick)
+    # per frame, (view, proj) -> (visible (N,) bool over nodes, stats): a view-frustum cull; None: all
+    cull: Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, dict]] | None = None
 
 
 @dataclass
@@ -130,9 +149,12 @@ class SceneGeometry:
     # a view-frustum cull (the scene graph's); None draws everything
     cull: Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, dict]] | None = None
     tree: dict | None = None  # the scene's named parts the panel lists as a tree (viewer/tree_panel.py)
+    instances: Instances | None = None  # draws drawn once per instance (positions in each mesh's own space)
 
     @property
     def n_triangles(self) -> int:
+        if self.instances is not None:  # each draw once per instance
+            return sum(d.n_triangles * len(m) for d, m in zip(self.draws, self.instances.models))
         n = sum(d.n_triangles for d in self.draws)
         if self.patches is not None:
             n += len(self.patches.control) * 2 * self.patches.level**2

@@ -1,9 +1,9 @@
 """The `scenegraph` scene: the course's scene-graph slides live. A tree of named nodes with local
-transforms (geometry/scene_graph/), drawn as one world-space mesh whose subtrees are contiguous
-runs of triangles, so that the hierarchical view-frustum cull of each frame draws a few index
-ranges; hierarchical bounds as an overlay coloured by depth; a selected node with its path,
-local and world matrices and bounds; its local translation, rotation and scale edited through
-`scenegraph.edits`; glTF 2.0 scenes from a file.
+transforms (geometry/scene_graph/), each shared mesh drawn once per node with instanced rendering
+(or the whole graph as one world-space mesh), culled every frame against the view frustum by the
+hierarchical boxes (viewer/scene_graph_draw.py); the bounds as an overlay coloured by depth, a
+selected node with its path, local and world matrices and bounds (viewer/scene_graph_overlays.py);
+its local translation, rotation and scale edited through `scenegraph.edits`; glTF 2.0 files.
 """
 
 from __future__ import annotations
@@ -15,25 +15,18 @@ from pathlib import Path
 import numpy as np
 
 from geometry.errors import GeometryError
-from geometry.mesh import TriMesh
 from geometry.scene_graph import EXAMPLES, SceneGraph, Transform, example
-from geometry.scene_graph.bounds import bounding_spheres, subtree_boxes
-from geometry.scene_graph.culling import cull, frustum_planes
-from geometry.scene_graph.flatten import Flattened, face_runs, flatten
+from geometry.scene_graph.bounds import node_boxes, subtree_boxes
 from geometry.scene_graph.transform import decompose
 from viewer.errors import SettingsError
 from viewer.node_edits import KEY as EDITS_KEY
-from viewer.node_edits import euler_quaternion, parse_edits, quaternion_euler
+from viewer.node_edits import euler_quaternion, parse_edits
 from viewer.params import Not, Numbers, param
-from viewer.scenes.base import Draw, Lines, Scene, SceneGeometry, Source
+from viewer.scene_graph_draw import world_geometry
+from viewer.scene_graph_overlays import SELECTED_COLOR, bounds_lines, box_corners, node_info, selected_lines, tree_rows
+from viewer.scenes.base import Scene, SceneGeometry
 
 BOUNDS = ("none", "boxes", "spheres")
-# subtree boxes by depth, from the root's colour to the leaves' (interpolated for deeper trees)
-DEPTH_COLORS = ((0.10, 0.10, 0.45), (0.20, 0.35, 0.75), (0.15, 0.60, 0.70), (0.35, 0.70, 0.35),
-                (0.85, 0.65, 0.15), (0.85, 0.35, 0.15), (0.70, 0.15, 0.45))
-SELECTED_COLOR = (1.0, 0.55, 0.0)
-SELECTED_TINT = 0.45  # how far the selected subtree's colour moves toward SELECTED_COLOR
-TREE_ROWS = 400  # nodes the panel's tree lists (a forest has 20,000; the rest are summarized)
 
 
 @dataclass(frozen=True)
@@ -62,6 +55,9 @@ class SceneGraphParams:
                              "coloured by depth")
     exact_bounds: bool = param(False, help="Boxes around every transformed vertex, not the meshes' 8 box corners")
     culling: bool = param(True, help="Skip the subtrees whose box lies outside the view frustum")
+    instancing: bool = param(True, help="Draw each shared mesh once per node with instanced rendering "
+                                        "(off: one world-space mesh, which normal vectors and colouring by a "
+                                        "quantity need)")
     node: str = param("", help="The selected node: its path (WORLD/...) or a unique name; a click in the view "
                                "with picking on (P) or a row of the tree selects one")
     edits: str = param("", help="Local transforms set by hand: 'node: t=x,y,z r=x,y,z s=k; ...' "
@@ -136,6 +132,23 @@ def selected_node(graph: SceneGraph, node: str) -> int | None:
         raise SettingsError(f"scenegraph.node: {exc}") from None
 
 
+FRAME_NODES = 2000  # up to this many mesh nodes, the camera frames each node's box; beyond, the whole box
+
+
+def frame_points(graph: SceneGraph) -> np.ndarray | None:
+    """What the camera frames, drawn instanced or not alike: the corners of every mesh node's
+    world box (close around the table's legs and lamp), or of the whole graph's box for large
+    graphs (the forest: a square anyway)."""
+    lo, hi = node_boxes(graph)
+    ok = np.isfinite(lo).all(axis=1)
+    if not ok.any():
+        return None
+    if ok.sum() > FRAME_NODES:
+        lo, hi = subtree_boxes(graph)
+        lo, hi, ok = lo[:1], hi[:1], np.ones(1, bool)
+    return box_corners(lo[ok], hi[ok]).reshape(-1, 3)
+
+
 class SceneGraphScene(Scene):
     name = "scenegraph"
     title = "Scene graphs: named paths, world transforms, hierarchical bounds, culling, picking"
@@ -164,197 +177,24 @@ class SceneGraphScene(Scene):
             graph.set_local(0, Transform.from_axis_angle((1, 0, 0), 90.0 if p.up == "y" else 0.0))
         edited = apply_edits(graph, p.edits)
         selected = selected_node(graph, p.node)
-        world = graph.world_all()
-        flat = flatten(graph, world)
-        colors = flat.colors
-        if selected is not None:
-            verts = np.isin(flat.vertex_node, graph.subtree(selected))
-            colors = colors.copy()
-            colors[verts] = colors[verts] * (1 - SELECTED_TINT) + np.asarray(SELECTED_COLOR) * SELECTED_TINT
-        info = {"nodes": f"{graph.n_nodes:,} ({len(flat.mesh_nodes):,} with a mesh, {len(graph.meshes)} distinct "
-                         f"meshes: instancing)",
-                "triangles in the world": f"{len(flat.faces):,}"}
+        geometry = world_geometry(graph, name, p.instancing, p.culling, selected, SELECTED_COLOR)
+        n_mesh = sum(len(nodes) for nodes in graph.mesh_instances().values())
+        geometry.info.update({
+            "nodes": f"{graph.n_nodes:,} ({n_mesh:,} with a mesh, {len(graph.meshes)} distinct meshes)",
+            "triangles in the world": f"{graph.n_triangles():,}",
+            "drawing": (f"instanced: {len(geometry.draws)} meshes, each drawn once per node" if p.instancing
+                        else "one world-space mesh")})
+        geometry.frame = frame_points(graph)
         if edited:
-            info["edited"] = ", ".join(graph.path(i) for i in edited)
-        for w in warnings:
-            info.setdefault("glTF", w)
-        geometry = SceneGeometry(flat.positions, flat.normals, [Draw("triangles", flat.faces)], colors=colors,
-                                 info=info, source=Source(TriMesh(flat.positions, flat.faces), name=name,
-                                                          origin=_origin(graph, flat), fields=_fields(graph, flat),
-                                                          ray=_ray(graph)))
+            geometry.info["edited"] = ", ".join(graph.path(i) for i in edited)
+        if warnings:
+            geometry.info["glTF"] = "; ".join(warnings)
         if p.bounds != "none":
             geometry.lines += bounds_lines(graph, p.bounds, p.exact_bounds)
         if selected is not None:
             geometry.info.update(node_info(graph, selected, p.exact_bounds))
             geometry.lines += selected_lines(graph, selected, p.exact_bounds)
-        if p.culling:
-            geometry.cull = _culler(graph, flat)
         geometry.tree = tree_rows(graph, selected)
-        if len(warnings) > 1:
-            geometry.info["glTF warnings"] = "; ".join(warnings)
+        if geometry.frame is not None and geometry.lines:  # the overlays are framed too
+            geometry.frame = np.concatenate([geometry.frame, *(line.positions for line in geometry.lines)])
         return geometry
-
-
-def _origin(graph: SceneGraph, flat: Flattened):
-    """(kind, index) of the world mesh -> the node it belongs to (what a pick shows)."""
-    def origin(kind: str, index: int) -> str | None:
-        if kind == "face" and 0 <= index < len(flat.face_node):
-            node = int(flat.face_node[index])
-            return f"node {graph.path(node)}, face {int(flat.local_face[index])} of mesh {graph.mesh_of(node)!r}"
-        if kind == "vertex" and 0 <= index < len(flat.vertex_node):
-            node = int(flat.vertex_node[index])
-            return f"node {graph.path(node)}, vertex {int(flat.local_vertex[index])} of mesh {graph.mesh_of(node)!r}"
-        return None  # an edge lies in one node too, but a pick names its faces
-
-    return origin
-
-
-def _fields(graph: SceneGraph, flat: Flattened):
-    """(kind, index) -> the picked element's node path and its index in the node's own mesh."""
-    def fields(kind: str, index: int) -> dict:
-        if kind == "face" and 0 <= index < len(flat.face_node):
-            return {"node": graph.path(int(flat.face_node[index])), "node_face": int(flat.local_face[index])}
-        if kind == "vertex" and 0 <= index < len(flat.vertex_node):
-            return {"node": graph.path(int(flat.vertex_node[index])), "node_vertex": int(flat.local_vertex[index])}
-        return {}
-
-    return fields
-
-
-def _ray(graph: SceneGraph):
-    """The exact CPU pick through the hierarchy (boxes, then Möller–Trumbore on the candidates)."""
-    def ray(origin: np.ndarray, direction: np.ndarray) -> dict:
-        from geometry.scene_graph.raypick import ray_pick
-
-        hit = ray_pick(graph, origin, direction)
-        if hit is None:
-            return {"node": None}
-        return {"node": hit.path, "face": int(hit.face), "t": round(float(hit.t), 6),
-                "position": [round(float(v), 6) for v in hit.position]}
-
-    return ray
-
-
-def _culler(graph: SceneGraph, flat: Flattened):
-    """view, proj (row-vector, as the renderer has them) -> (face runs (K, 2) [first, count),
-    stats): the mesh nodes whose boxes meet the frustum, merged into runs of the world mesh."""
-    def run(view: np.ndarray, proj: np.ndarray):
-        view_proj = (np.asarray(view, np.float64) @ np.asarray(proj, np.float64)).T  # column convention
-        result = cull(graph, frustum_planes(view_proj))
-        visible = np.asarray(result.visible)[flat.mesh_nodes]
-        runs = face_runs(visible, flat.face_start, flat.face_count)
-        drawn = int(visible.sum())
-        stats = {"nodes drawn / culled": f"{drawn:,} / {len(visible) - drawn:,} "
-                                         f"({result.culled_subtrees:,} subtrees skipped, {result.tested:,} boxes tested)"}
-        return runs, stats
-
-    return run
-
-
-_BOX_EDGES = np.array([(0, 1), (2, 3), (4, 5), (6, 7), (0, 2), (1, 3), (4, 6), (5, 7), (0, 4), (1, 5), (2, 6), (3, 7)])
-
-
-def box_segments(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
-    """(12 K * 2, 3) endpoints of the edges of K axis-aligned boxes, for a "lines" overlay."""
-    return _corners(lo, hi)[:, _BOX_EDGES].reshape(-1, 3)
-
-
-def _corners(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
-    bits = np.array([[(c >> 2) & 1, (c >> 1) & 1, c & 1] for c in range(8)], bool)  # (8, 3)
-    return np.where(bits[None], hi[:, None, :], lo[:, None, :])  # (K, 8, 3)
-
-
-def _circles(center: np.ndarray, radius: np.ndarray, segments: int = 24) -> np.ndarray:
-    """Three great circles of each sphere, as "lines" endpoints."""
-    t = np.linspace(0, 2 * np.pi, segments + 1)
-    c, s = np.cos(t), np.sin(t)
-    rings = [np.stack([c, s, 0 * t], 1), np.stack([c, 0 * t, s], 1), np.stack([0 * t, c, s], 1)]
-    out = []
-    for ring in rings:
-        pts = center[:, None, :] + radius[:, None, None] * ring[None]  # (K, S+1, 3)
-        out.append(np.stack([pts[:, :-1], pts[:, 1:]], axis=2).reshape(-1, 3))
-    return np.concatenate(out)
-
-
-def depth_color(d: int, deepest: int) -> tuple[float, float, float]:
-    """Depth d of 0..deepest along the DEPTH_COLORS ramp (the root's end to the leaves')."""
-    ramp = np.asarray(DEPTH_COLORS)
-    t = d / max(deepest, 1) * (len(ramp) - 1)
-    k = min(int(t), len(ramp) - 2)
-    return tuple(float(c) for c in ramp[k] + (ramp[k + 1] - ramp[k]) * (t - k))
-
-
-def bounds_lines(graph: SceneGraph, kind: str, exact: bool) -> list[Lines]:
-    """Each subtree's box (or sphere), one overlay per depth so each has its colour in the legend."""
-    depth = np.asarray(graph.depth)
-    if kind == "boxes":
-        lo, hi = subtree_boxes(graph, exact=exact)
-        ok = np.isfinite(lo).all(axis=1) & np.isfinite(hi).all(axis=1)
-    else:
-        center, radius = bounding_spheres(graph, exact=exact)
-        ok = np.isfinite(center).all(axis=1) & np.isfinite(radius) & (radius > 0)
-    out = []
-    levels = [d for d in range(int(depth.max(initial=0)) + 1) if (ok & (depth == d)).any()]
-    for d in levels:
-        rows = np.flatnonzero(ok & (depth == d))
-        points = box_segments(lo[rows], hi[rows]) if kind == "boxes" else _circles(center[rows], radius[rows])
-        # the legend names the ramp's two ends; the depths between take the colours between
-        label = f"depth {d} {kind}" + (" (the root's)" if d == 0 else "") if d in (levels[0], levels[-1]) else ""
-        out.append(Lines(points, mode="lines", color=depth_color(d, levels[-1]), width=1.2 if d else 1.8,
-                         label=label, show_hidden=True))
-    return out
-
-
-def selected_lines(graph: SceneGraph, node: int, exact: bool) -> list[Lines]:
-    lo, hi = subtree_boxes(graph, exact=exact)
-    if not (np.isfinite(lo[node]).all() and np.isfinite(hi[node]).all()):
-        return []
-    return [Lines(box_segments(lo[node : node + 1], hi[node : node + 1]), mode="lines", color=SELECTED_COLOR,
-                  width=2.5, label=f"selected: {graph.name(node)}")]
-
-
-def _matrix_text(m: np.ndarray) -> str:
-    return " | ".join(" ".join(f"{v:7.3f}" for v in row) for row in np.asarray(m)[:3])
-
-
-def node_info(graph: SceneGraph, node: int, exact: bool) -> dict[str, str]:
-    """The selected node: path, mesh, local TRS, local and world matrices (top 3 rows), bounds."""
-    lo, hi = subtree_boxes(graph, exact=exact)
-    info = {"selected": graph.path(node),
-            "selected mesh": graph.mesh_of(node) or "none (a transform node)",
-            "local t / r° / s": " / ".join(" ".join(f"{v:.4g}" for v in part) for part in local_trs(graph, node)),
-            "local matrix": _matrix_text(graph.local_matrix(node)),
-            "world matrix": _matrix_text(graph.world(node))}
-    if np.isfinite(lo[node]).all():
-        info["subtree box"] = ("(" + ", ".join(f"{v:.3g}" for v in lo[node]) + ") - ("
-                               + ", ".join(f"{v:.3g}" for v in hi[node]) + ")")
-    return info
-
-
-def local_trs(graph: SceneGraph, node: int) -> tuple:
-    """(translation, XYZ Euler degrees, scale) of a node's local transform, as the editor shows them."""
-    local = graph.local(node)
-    trs = local if local.is_trs else decompose(local.to_matrix())
-    return tuple(trs.translation), quaternion_euler(trs.rotation), tuple(trs.scale)
-
-
-def tree_rows(graph: SceneGraph, selected: int | None) -> dict:
-    """The panel's tree: rows (depth, name, path, has children, selected) depth first, at most
-    TREE_ROWS of them (the selected node and its ancestors always in), how many were left out,
-    and the selected node's path, local translation, rotation (XYZ degrees) and scale, and its
-    and its parent's world matrices, for the editor and the gizmo."""
-    order = graph.preorder()[0]
-    rows = []
-    keep = set(graph.ancestors(selected)) | {selected} if selected is not None else set()
-    for i in order:
-        i = int(i)
-        if len(rows) >= TREE_ROWS and i not in keep:
-            continue
-        rows.append((int(graph.depth[i]), graph.name(i), graph.path(i), bool(graph.children(i)), i == selected))
-    chosen = None
-    if selected is not None:
-        t, r, s = local_trs(graph, selected)
-        parent = graph.parent(selected)
-        chosen = {"path": graph.path(selected), "t": t, "r": r, "s": s, "world": graph.world(selected).copy(),
-                  "parent_world": graph.world(parent).copy() if parent >= 0 else np.eye(4)}
-    return {"rows": tuple(rows), "hidden": graph.n_nodes - len(rows), "selected": chosen}
