@@ -4,6 +4,8 @@
                  tessera vs trimesh.remesh.subdivide_loop (if trimesh imports)
   Catmull-Clark  2048-quad torus to level 4 (524k quads), tessera vs pyOpenSubdiv
                  (CATMARK), if it imports here or in --peer-python
+  Doo-Sabin      the same torus to level 4 (524k faces); against Catmull-Clark in
+                 benchmarks/doo_sabin.py (alternating runs)
   the other schemes on the same inputs, for reference (no peer)
 
 Times are medians of --repeat runs. Memory: tracemalloc's peak while one call runs,
@@ -126,6 +128,7 @@ def main():
     t_ours = median_s(lambda: subdivide(ring, "catmull-clark", 4), args.repeat)
     rows.append(("Catmull-Clark, torus 2048 q, L4", 2048 * 4**4, t_ours, "pyOpenSubdiv", t_osd,
                  peak_ratio(lambda: subdivide(ring, "catmull-clark", 4)), "<= 0.3 s"))
+    row("Doo-Sabin, torus 2048 q, L4", lambda: subdivide(ring, "doo-sabin", 4), None, "", "<= 0.3 s")
     for scheme in ("midpoint", "butterfly", "sqrt3"):
         row(f"{scheme}, icosphere 82k x1", lambda s=scheme: subdivide(sphere, s, 1), None, "", None)
     row("Catmull-Clark, icosphere 82k x1", lambda: subdivide(sphere, "catmull-clark", 1), None, "", None)

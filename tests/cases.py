@@ -91,6 +91,14 @@ CASES = {
     "smooth-spectral": Case("smooth", "spectral-50", {"smooth": {"eigenvectors": 8}}),
     "smooth-mean-curvature": Case("smooth", "mean-curvature", {"smooth": {"color": "gaussian-curvature"}}, size=400),
     "smooth-eigenvector": Case("smooth", "eigenvector-6", {"smooth": {"eigenvector": 2}}),
+    # B-splines: de Boor's construction, open-uniform knots with the Bézier points, the NURBS
+    # circle, the bicubic B-spline patch with its Bézier form
+    "curve-bspline": Case("curve", "bspline", {"curve": {"degree": 2}}),
+    "curve-bspline-open": Case("curve", "bspline-open", {"curve": {"knots": "uniform"}}),
+    "curve-nurbs-circle": Case("curve", "nurbs-circle", {"curve": {"weights": ()}}),
+    "patch-bspline": Case("patch", "bspline", {"patch": {"kind": "bezier"}}),
+    "patch-twist": Case("patch", "twist", {"patch": {"twist": False}}),
+    "subdivision-doo-sabin": Case("subdivision", "cube-doo-sabin", {"subdivision": {"level": 1}}),
     # scene graphs: each example, the bounds overlay by depth, a selected node, an edited joint
     "scenegraph-table": Case("scenegraph", "table", {"scenegraph": {"lamp_arm": 30.0}}),
     "scenegraph-bounds": Case("scenegraph", "table-bounds", {"scenegraph": {"bounds": "spheres"}}, size=400),

@@ -257,3 +257,14 @@ def test_export_of_a_scene_without_a_graph_to_gltf_is_refused(capsys, tmp_path):
     out = tmp_path / "sphere.glb"
     code, _, err = run(capsys, "export", "sphere", "--out", str(out))
     assert code == 2 and "no scene graph" in err and not out.exists()
+
+
+def test_the_robot_shows_where_its_end_effector_is():
+    shown = {}
+    for joints in [(0.0, 0.0, 0.0, 0.0), (30.0, -40.0, 55.0, 25.0)]:
+        g = SceneGraphScene().build(_params(example="robot", joints=joints))
+        shown[joints] = np.array([float(v) for v in g.info["end effector (world)"].strip("()").split(",")])
+        graph = example("robot", joints=joints)
+        assert np.allclose(shown[joints], graph.world(graph.find("effector"))[:3, 3], atol=1e-4)
+    a, b = shown.values()
+    assert np.linalg.norm(a - b) > 0.1  # bending the joints moves it

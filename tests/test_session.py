@@ -118,6 +118,9 @@ ACTION_EFFECTS = {
     ActionKind.EXPORT: ("shapes", Action(ActionKind.EXPORT), lambda s, n: s.export_requested),
     ActionKind.CLEAR_SELECTION: ("shapes", Action(ActionKind.CLEAR_SELECTION),
                                  lambda s, n: s.inspect.selected is None and s.inspect.hover is None),
+    # a B-spline's "insert knot at t" (set up below): one more control point
+    ActionKind.PRESS: ("curve", Action(ActionKind.PRESS, value="insert knot at t"),
+                       lambda s, n: len(s.settings.params.points) == n + 1 and s.settings.params.knots == "custom"),
 }
 
 
@@ -128,6 +131,8 @@ def test_every_action_kind_is_applied(kind):
     s = _moved_camera(session(scene))
     if kind is ActionKind.CLEAR_SELECTION:
         s.inspect.selected = s.inspect.hover = "a pick"  # what the window would have picked
+    if kind is ActionKind.PRESS:
+        s.apply(Action(ActionKind.SET, "curve", "kind", "bspline"))  # the curve kind that has the button
     before = getattr(s.settings.params, "seed", None) if scene == "terrain" else len(getattr(s.settings.params, "points", ()))
     assert not holds(s, before)  # not already so: the check can fail
     s.apply(action)

@@ -319,3 +319,23 @@ def test_picked_elements_say_which_base_face_or_vertex_they_come_from():
     assert origin("cube", 0.0, "y", False, "catmull-clark", 2, "vertex", 3) == "base vertex 3 (moved by the scheme)"
     assert origin("cube", 0.0, "y", False, "catmull-clark", 2, "vertex", level1.n_vertices) == "new at level 2"
     assert origin("cube", 0.0, "y", False, "loop", 1, "face", 0) is None  # not well-defined for Loop
+
+
+def test_doo_sabin_elements_name_where_they_come_from():
+    from viewer.scenes.subdivision import doo_sabin_origin, mesh_key, subdivided
+    from geometry.normals import face_normals
+    from geometry.polymesh import as_polymesh
+
+    name, stamp = mesh_key("cube")
+    meshes = [as_polymesh(subdivided(name, stamp, "y", False, "doo-sabin", k)) for k in range(3)]
+    base = meshes[0]
+    base_normals = face_normals(base.positions, base.triangulate())
+    for f in range(base.n_faces):
+        assert doo_sabin_origin(meshes, "face", f) == f"from base face {f}"
+        # the level-2 face f shrank inside base face f: its centre lies out along that face's normal
+        centre = meshes[2].positions[meshes[2].face(f)].mean(axis=0)
+        normal = base_normals[2 * f]
+        assert centre @ normal > 0.35 and abs(np.linalg.norm(centre - (centre @ normal) * normal)) < 0.5
+    assert doo_sabin_origin(meshes, "face", base.n_faces) == "a face made for an edge of level 0"
+    assert doo_sabin_origin(meshes, "face", meshes[1].n_faces - 1) == "a face made for a vertex of level 0"
+    assert doo_sabin_origin(meshes, "vertex", 0) == "a corner of base face 0"

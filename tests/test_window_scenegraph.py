@@ -48,3 +48,11 @@ def test_the_gizmo_moves_the_selected_node_and_not_the_camera(driven):
     assert r["gizmo_hovered"]
     assert r["gizmo_edit_changed"] and "lampArm: t=" in r["gizmo_edits"]
     assert r["gizmo_camera_kept"]
+
+
+def test_play_animates_the_solar_system_and_stops(driven):
+    _, r = driven
+    before, after = r["solar_time"]
+    assert after > before + 0.1  # about PLAY_SPEED x 1.5 s, less the slow frames
+    stopped, later = r["solar_stopped"]
+    assert later == stopped

@@ -120,7 +120,23 @@ if target:
     wait_for_build(app)
 results["node_after_view_click"] = app.session.settings.params.node
 
-# 5. the forest, close up: frame times with and without culling
+# 5. the solar system plays: scenegraph.time moves on by itself while "play" is on
+app.session.apply(Action(ActionKind.PRESET, value="solar"))
+wait_for_build(app)
+frames(app, 3)
+time_before = app.session.settings.params.time
+click(app, "scenegraph.play")
+t0 = time.perf_counter()
+while time.perf_counter() - t0 < 1.5:
+    frames(app, 1)
+results["solar_time"] = [time_before, app.session.settings.params.time]
+click(app, "scenegraph.play")
+frames(app, 3)
+stopped = app.session.settings.params.time
+frames(app, 10)
+results["solar_stopped"] = [stopped, app.session.settings.params.time]
+
+# 6. the forest, close up: frame times with and without culling
 app.session.apply(Action(ActionKind.PRESET, value="forest-inside"))
 for key, value in (("elevation", 14.0), ("distance", 0.3)):  # a preset keeps the window's camera
     app.session.apply(Action(ActionKind.SET, "camera", key, value))

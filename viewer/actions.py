@@ -24,6 +24,7 @@ class ActionKind(Enum):
     PICK_KIND = "pick_kind"  # value: "face", "vertex" or "edge"
     CLEAR_SELECTION = "clear_selection"
     EXPORT = "export"  # the mesh on screen as OBJ, beside the screenshots
+    PRESS = "press"  # value: the label of one of the scene's own buttons (Scene.buttons)
 
 
 @dataclass(frozen=True)

@@ -142,6 +142,10 @@ class Panel:
             scene = SCENES[settings.scene]
             actions += self._presets(settings)
             actions += self._section(settings.scene, settings.params)
+            for label in scene.buttons(settings.params):
+                if imgui.button(f"{label}##{settings.scene}.press"):
+                    actions.append(Action(ActionKind.PRESS, value=label))
+                self._remember(f"{settings.scene}.press.{label}")
             if any(sp.name == "seed" for sp in specs(type(settings.params))):
                 if imgui.button("randomize seed"):
                     actions.append(Action(ActionKind.RANDOMIZE_SEED))

@@ -109,6 +109,9 @@ class Session:
             self.randomize_seed()
         elif kind is ActionKind.ADD_POINT:
             self.edit_scene(SCENES[self.settings.scene].add_point)
+        elif kind is ActionKind.PRESS:
+            scene = SCENES[self.settings.scene]
+            self.edit_scene(lambda p: scene.press(p, action.value))
         elif kind is ActionKind.REMOVE_POINT:
             self.edit_scene(SCENES[self.settings.scene].remove_point)
         elif kind is ActionKind.TOGGLE_PANEL:

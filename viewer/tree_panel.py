@@ -15,25 +15,42 @@ from viewer.node_edits import parse_edits, set_edit
 
 SECTION = "scenegraph"
 GIZMO_OPERATIONS = ("translate", "rotate", "scale", "off")
-OPEN_ALL = 64  # graphs of up to this many nodes show unfolded at first
+OPEN_ALL = 64
+PLAY_SPEED = 0.25  # years of scenegraph.time a second: the earth orbits in 4 s
+PLAY_WRAP = 100.0  # scenegraph.time's maximum  # graphs of up to this many nodes show unfolded at first
 
 
 class TreePanel:
     def __init__(self, remember=lambda key: None) -> None:
         self._opened_for: str | None = None  # the selection whose ancestors were last opened
         self._remember = remember  # (key) -> records the last item's rectangle (the window tests click it)
+        self.playing = False  # the solar system's clock runs (scenegraph.time)
         self.gizmo_operation = "translate"  # what the gizmo in the view does (viewer/gizmo.py): or rotate, scale, off
 
     def draw(self, tree: dict | None, params) -> list[Action]:
         if not tree or not hasattr(params, "edits"):
             return []
-        actions: list[Action] = []
+        actions: list[Action] = self._play(params)
         selected = tree.get("selected")  # its editor first: a click in the view or the tree, then edit
         if selected is not None and imgui.collapsing_header("selected node", imgui.TreeNodeFlags_.default_open):
             actions += self._editor(selected, params.edits)
         if imgui.collapsing_header("scene tree", imgui.TreeNodeFlags_.default_open):
             actions += self._rows(tree)
         return actions
+
+    def _play(self, params) -> list[Action]:
+        """The solar system's clock: while "play" is on, each frame moves scenegraph.time on by
+        the frame's duration (PLAY_SPEED years a second), so the orbits and spins animate."""
+        if getattr(params, "example", None) != "solar" or getattr(params, "file", ""):
+            self.playing = False
+            return []
+        self.playing = imgui.checkbox("play##sg.play", self.playing)[1]
+        self._remember("scenegraph.play")
+        imgui.set_item_tooltip(f"Animate the orbits: scenegraph.time moves on {PLAY_SPEED:g} years a second")
+        if not self.playing:
+            return []
+        time = (params.time + imgui.get_io().delta_time * PLAY_SPEED) % PLAY_WRAP
+        return [Action(ActionKind.SET, SECTION, "time", round(time, 4))]
 
     def _rows(self, tree: dict) -> list[Action]:
         rows, hidden = tree["rows"], tree.get("hidden", 0)

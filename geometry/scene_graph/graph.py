@@ -14,15 +14,13 @@ costs O(subtree), and a leaf edit recomputes one matrix.
 
 from __future__ import annotations
 
-import difflib
-
 import numpy as np
 
 from ..errors import GeometryError
 from ..mesh import TriMesh
+from .paths import ROOT, not_found
 from .transform import Transform, _vector
 
-ROOT = "WORLD"
 DEFAULT_COLOR = (0.7, 0.7, 0.72)
 _MAX_EDIT_LOG = 4096
 
@@ -173,36 +171,9 @@ class SceneGraph:
         i = self._path_index.get(key)
         if i is not None:
             return i
-        if "/" not in key:
-            hits = self._by_name.get(key, [])
-            if len(hits) == 1:
-                return hits[0]
-            if len(hits) > 1:
-                shown = ", ".join(repr(self._paths[h]) for h in hits[:8])
-                more = f" and {len(hits) - 8} more" if len(hits) > 8 else ""
-                raise GeometryError(
-                    f"node name {key!r} is ambiguous: {len(hits)} nodes have it ({shown}{more}); give the full path")
-            close = difflib.get_close_matches(key, list(self._by_name), n=3)
-        else:
-            # the deepest existing prefix says where the path stopped matching
-            close = []
-            parts = key.split("/")
-            for k in range(len(parts) - 1, 0, -1):
-                pre = "/".join(parts[:k])
-                if pre in self._path_index:
-                    kids = [self._names[c] for c in self._children[self._path_index[pre]]]
-                    close = [pre + "/" + c for c in difflib.get_close_matches(parts[k], kids, n=3)]
-                    if not close:
-                        shown = ", ".join(repr(c) for c in kids[:8]) or "none"
-                        more = f" and {len(kids) - 8} more" if len(kids) > 8 else ""
-                        raise GeometryError(
-                            f"no node at path {key!r}: {pre!r} has no child {parts[k]!r} "
-                            f"(its children: {shown}{more})")
-                    break
-            if not close and self._n <= 5000:
-                close = difflib.get_close_matches(key, self._paths, n=3)
-        hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
-        raise GeometryError(f"no node at path or with name {key!r}{hint} (paths start with {ROOT!r})")
+        if "/" not in key and len(self._by_name.get(key, ())) == 1:
+            return self._by_name[key][0]
+        raise GeometryError(not_found(self, key))
 
     def _node_arg(self, node, what: str = "node") -> int:
         if isinstance(node, (int, np.integer)) and not isinstance(node, bool):

@@ -5,6 +5,8 @@
     butterfly       modified Butterfly (Dyn, Levin & Gregory 1990; Zorin et al. 1996), interpolating
     sqrt3           Kobbelt 2000, approximating, triangles × 3 per step
     catmull-clark   Catmull & Clark 1978, approximating, any polygons -> quads
+    doo-sabin       Doo & Sabin 1978, approximating, dual: any polygons -> polygons (a face per
+                    old face, interior edge and interior vertex)
 
 Triangle schemes do not triangulate polygons silently: a face that is not a triangle is
 a GeometryError that names it (triangulate with PolyMesh.to_trimesh(), or use
@@ -17,6 +19,7 @@ from ..errors import GeometryError
 from ._topology import MAX_LEVEL, check_level
 from .butterfly import butterfly_levels, butterfly_subdivide
 from .catmull_clark import catmull_clark_levels, catmull_clark_subdivide
+from .doo_sabin import doo_sabin_levels, doo_sabin_subdivide
 from .loop import loop_levels, loop_subdivide
 from .midpoint import midpoint_levels, midpoint_subdivide
 from .predict import SCHEMES, max_level, predict_faces, scheme_name
@@ -28,6 +31,7 @@ _LEVELS = {
     "butterfly": butterfly_levels,
     "sqrt3": sqrt3_levels,
     "catmull-clark": catmull_clark_levels,
+    "doo-sabin": doo_sabin_levels,
 }
 _ONE_SHOT = {
     "midpoint": midpoint_subdivide,
@@ -35,6 +39,7 @@ _ONE_SHOT = {
     "butterfly": butterfly_subdivide,
     "sqrt3": sqrt3_subdivide,
     "catmull-clark": catmull_clark_subdivide,
+    "doo-sabin": doo_sabin_subdivide,
 }
 
 
@@ -52,9 +57,9 @@ def subdivide(mesh, scheme: str, levels: int = 1, *, max_faces: int | None = Non
     """`levels` steps of `scheme` on a TriMesh / PolyMesh / ObjMesh.
 
     Options: `creases` ((k, 2) vertex pairs) for loop and catmull-clark, `tension` for
-    butterfly. Returns a TriMesh (triangle schemes) or an all-quad PolyMesh
-    (catmull-clark; midpoint on non-triangles). `max_faces` refuses, before any work,
-    a level whose predicted face count is larger.
+    butterfly. Returns a TriMesh (triangle schemes), an all-quad PolyMesh
+    (catmull-clark; midpoint on non-triangles) or a PolyMesh (doo-sabin). `max_faces`
+    refuses, before any work, a level whose predicted face count is larger.
     """
     scheme = scheme_name(scheme)
     levels = check_level(levels)
@@ -81,6 +86,7 @@ __all__ = [
     "SCHEMES",
     "butterfly_subdivide",
     "catmull_clark_subdivide",
+    "doo_sabin_subdivide",
     "loop_subdivide",
     "max_level",
     "midpoint_subdivide",

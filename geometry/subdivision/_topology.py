@@ -54,9 +54,15 @@ def non_manifold_error(scheme, table: EdgeTable, corner_face) -> GeometryError:
 def check_oriented(t: TriTopology, scheme: str, table: EdgeTable | None = None) -> None:
     """Schemes that flip edges or walk around vertices need the two faces of an edge to run
     it in opposite directions."""
-    bad = same_direction(table or t.table(), t.faces.reshape(-1))
+    table = table or t.table()
+    check_corners_oriented(table, t.faces.reshape(-1), scheme)
+
+
+def check_corners_oriented(table: EdgeTable, face_indices: np.ndarray, scheme: str) -> None:
+    """check_oriented for any polygon mesh: its edge table and its corners' vertices."""
+    bad = same_direction(table, face_indices)
     if bad.size:
-        a, b = t.edges[bad[0]].tolist()
+        a, b = table.edges[bad[0]].tolist()
         raise GeometryError(
             f"{scheme} subdivision needs consistently oriented faces, but the two faces at edge "
             f"({a}, {b}) both run from {a} to {b} or both from {b} to {a}; flip one of them "

@@ -445,8 +445,8 @@ def test_walking_schemes_refuse_bad_orientation_and_bowties():
 
 
 def test_bad_arguments():
-    with pytest.raises(GeometryError, match="unknown subdivision scheme 'doo-sabin'; valid: midpoint"):
-        subdivide(cube(), "doo-sabin")
+    with pytest.raises(GeometryError, match="unknown subdivision scheme 'kobbelt-4-8'; valid: midpoint"):
+        subdivide(cube(), "kobbelt-4-8")
     with pytest.raises(GeometryError, match="levels must be an integer in 0..12"):
         subdivide(cube(), "loop", -1)
     with pytest.raises(GeometryError, match="levels"):

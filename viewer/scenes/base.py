@@ -255,6 +255,17 @@ class Scene:
         return params
 
     @staticmethod
+    def buttons(params) -> tuple[str, ...]:
+        """The scene's own buttons for these parameters (the curve's "insert knot at t"); the
+        panel shows them, and a press is press(params, label): an edit of the settings, as
+        add_point is, so nothing lives outside them."""
+        return ()
+
+    @staticmethod
+    def press(params, button: str):
+        return params
+
+    @staticmethod
     def add_point(params):
         return params
 

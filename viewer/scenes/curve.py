@@ -1,6 +1,7 @@
 """The `curve` scene: a 2D Bézier editor — single curve of degree n, piecewise cubic with a
-continuity mode, or rational with per-point weights (the circle presets) — with the control
-polygon, convex hull, the de Casteljau construction at t and the curve evaluated on the GPU."""
+continuity mode, rational with per-point weights (the circle presets), or a B-spline / NURBS
+(viewer/scenes/curve_bspline.py) — with the control polygon, convex hull, the de Casteljau (de
+Boor) construction at t and the curve evaluated on the GPU."""
 
 from __future__ import annotations
 
@@ -13,7 +14,9 @@ from geometry.bezier import PiecewiseCubic, circle, de_casteljau, rational_de_ca
 from geometry.errors import GeometryError
 from geometry.hull import convex_hull_2d
 from viewer.params import Numbers, Points2D, param
+from viewer.scenes import curve_bspline as bsp
 from viewer.scenes.base import CURVE_MAX_POINTS, GpuCurve, Lines, Scene, SceneGeometry
+from viewer.scenes.curve_bspline import KNOTS
 
 POLYGON = (0.45, 0.46, 0.50)
 HULL = (0.55, 0.75, 0.55)
@@ -34,13 +37,27 @@ FRAME_MIN = np.array([1.2, 0.8])
 
 @dataclass(frozen=True)
 class CurveParams:
-    kind: str = param("bezier", choices=("bezier", "piecewise", "rational"),
-                      help="One Bézier curve of degree n, a piecewise cubic, or a rational curve with weights")
+    kind: str = param("bezier", choices=("bezier", "piecewise", "rational", "bspline"),
+                      help="One Bézier curve of degree n, a piecewise cubic, a rational curve with weights, or a "
+                           "B-spline (de Boor; with weights a NURBS)")
     points: Points2D = param(DEFAULT_POINTS, min=-100.0, max=100.0, length=(1, 64),
                              help="Control points (drag them in the window); piecewise: 3k + 1 of them")
     weights: Numbers = param((), min=0.0, max=100.0, length=(0, 64),
-                             help="Rational: one weight per point (empty: all 1; 0 puts a point at infinity)",
-                             visible_when={"kind": "rational"})
+                             help="Rational and B-spline (NURBS): one weight per point (empty: all 1; rational: 0 puts "
+                                  "a point at infinity)", visible_when={"kind": ("rational", "bspline")})
+    degree: int = param(3, min=1, max=7, step=1, help="B-spline: the degree p (p + 1 points per span)",
+                        visible_when={"kind": "bspline"})
+    knots: str = param("uniform", choices=KNOTS,
+                       help="B-spline: uniform (0, 1, 2, ...), open-uniform (p + 1 equal knots at each end: the "
+                            "curve starts and ends at the end points), or the knot values below",
+                       visible_when={"kind": "bspline"})
+    knot_values: Numbers = param((), min=-1000.0, max=1000.0, length=(0, 80),
+                                 help="knots=custom: the knot vector, N + p + 1 non-decreasing values",
+                                 visible_when={"kind": "bspline", "knots": "custom"})
+    bezier_points: bool = param(False, label="Bézier points",
+                                help="B-spline: the control points of its Bézier pieces (each knot inserted to "
+                                     "multiplicity p); a uniform cubic's pieces meet C2",
+                                visible_when={"kind": "bspline"})
     preset: str = param("custom", choices=PRESETS,
                         help="Rational presets: the course's semicircle (a point at infinity), the full circle "
                              "as four 90° arcs, or as two semicircles", visible_when={"kind": "rational"})
@@ -63,7 +80,10 @@ def _h(points: np.ndarray, weights: np.ndarray | None = None) -> np.ndarray:
     return to_homogeneous(p3, weights)
 
 
-CURVE_LABELS = {"bezier": "Bézier curve", "piecewise": "piecewise cubic", "rational": "rational curve"}
+CURVE_LABELS = {"bezier": "Bézier curve", "piecewise": "piecewise cubic", "rational": "rational curve",
+                "bspline": "B-spline curve"}
+KNOT_MARK = (0.10, 0.10, 0.10)
+BEZIER_POINT = (0.20, 0.45, 0.85)
 
 
 def _frame(points: np.ndarray, construction=()) -> np.ndarray:
@@ -90,7 +110,7 @@ def _lift(points: np.ndarray) -> np.ndarray:
 
 class CurveScene(Scene):
     name = "curve"
-    title = "Bézier curves: de Casteljau, piecewise, rational"
+    title = "Bézier and B-spline curves: de Casteljau, piecewise, rational, de Boor, NURBS"
     Params = CurveParams
     point_editing = True
     presets = {
@@ -100,9 +120,20 @@ class CurveScene(Scene):
         "hull": {"curve": {"hull": True}},
         "circle": {"curve": {"kind": "rational", "preset": "circle", "construction": False}},
         "semicircle": {"curve": {"kind": "rational", "preset": "semicircle", "t": 0.3}},
+        "bspline": {"curve": {"kind": "bspline", "points": PIECEWISE_POINTS, "t": 0.4}},
+        "bspline-open": {"curve": {"kind": "bspline", "points": PIECEWISE_POINTS, "knots": "open-uniform",
+                                   "bezier_points": True, "construction": False}},
+        "nurbs-circle": {"curve": {"kind": "bspline", "degree": 2, "knots": "custom",
+                                   "points": ((1.5, 0), (1.5, 1.5), (0, 1.5), (-1.5, 1.5), (-1.5, 0), (-1.5, -1.5),
+                                              (0, -1.5), (1.5, -1.5), (1.5, 0)),
+                                   "weights": (1, 0.7071067811865476, 1, 0.7071067811865476, 1, 0.7071067811865476,
+                                               1, 0.7071067811865476, 1),
+                                   "knot_values": (0, 0, 0, 0.25, 0.25, 0.5, 0.5, 0.75, 0.75, 1, 1, 1)}},
     }
 
     def build(self, p: CurveParams) -> SceneGeometry:
+        if p.kind == "bspline":
+            return self._bspline(p)
         curves, lines, info = [], [], {"kind": p.kind, "samples per curve": p.samples}
         pieces = self._pieces(p)  # [(points (n+1, 2), weights or None)]
         polygon_points = np.concatenate([pts for pts, _ in pieces])
@@ -125,6 +156,31 @@ class CurveScene(Scene):
         info["degree"] = ", ".join(sorted({str(len(pts) - 1) for pts, _ in pieces}))
         return SceneGeometry(np.zeros((0, 3)), np.zeros((0, 3)), [], info=info, lines=lines, curves=curves,
                              view_2d=True, frame=_frame(polygon_points, [ln.positions[:, :2] for ln in construction]))
+
+    def _bspline(self, p: CurveParams) -> SceneGeometry:
+        """de Boor's polygon and construction; the curve as its Bézier pieces on the GPU."""
+        points = np.asarray(p.points, dtype=np.float64).reshape(-1, 2)
+        pieces = bsp.pieces(p)
+        info = {"kind": "bspline (NURBS)" if p.weights else "bspline", "samples per curve": p.samples,
+                **bsp.info(p)}
+        curves = [GpuCurve(_h(pts, w), p.samples, sample_points=p.sample_points, label=CURVE_LABELS["bspline"])
+                  for pts, w in pieces]
+        lines = [Lines(_lift(points), "line_strip", POLYGON, 1.2, label="control polygon")] if p.control_polygon else []
+        if p.hull and len(points) >= 3:
+            lines.append(Lines(_lift(points[convex_hull_2d(points)]), "line_loop", HULL, 1.5, label="convex hull"))
+        if p.bezier_points:
+            bez = np.concatenate([pts for pts, _ in pieces])
+            lines.append(Lines(_lift(bez), "points", BEZIER_POINT, 6.0, label="Bézier points of the pieces"))
+        lines.append(Lines(_lift(bsp.knot_points(p)), "points", KNOT_MARK, 5.0, label="knots on the curve"))
+        construction = []
+        if p.construction:
+            levels = bsp.construction(p, p.t)
+            construction = self._levels(levels, p.t, info, "de Boor construction")
+        lines += construction
+        lines.append(Lines(_lift(points), "points", POINT, 8.0, label="control points"))
+        info["control points"] = len(points)
+        return SceneGeometry(np.zeros((0, 3)), np.zeros((0, 3)), [], info=info, lines=lines, curves=curves,
+                             view_2d=True, frame=_frame(points, [ln.positions[:, :2] for ln in construction]))
 
     def _pieces(self, p: CurveParams):
         points = np.asarray(p.points, dtype=np.float64).reshape(-1, 2)
@@ -157,18 +213,32 @@ class CurveScene(Scene):
         else:
             h = rational_de_casteljau(pts, w, local)
             levels = [lv[..., :-1] / np.where(lv[..., -1:] == 0, np.nan, lv[..., -1:]) for lv in h]
+        return self._levels(levels, t, info, "de Casteljau construction")
+
+    @staticmethod
+    def _levels(levels, t: float, info, label: str) -> list[Lines]:
+        """A construction's levels after the control points, as polylines, and C(t)."""
         out = []
         for r, level in enumerate(levels[1:], start=1):
             level = level[np.isfinite(level).all(axis=1)]
             if len(level) >= 2:
                 out.append(Lines(_lift(level), "line_strip", LEVELS[(r - 1) % len(LEVELS)], 1.3,
-                                 label="de Casteljau construction"))  # one row for all levels
+                                 label=label))  # one row for all levels
             elif len(level) == 1:
                 out.append(Lines(_lift(level), "points", (0.05, 0.05, 0.05), 11.0, label=f"C(t), t = {t:g}"))
                 info["C(t)"] = f"({level[0, 0]:.3f}, {level[0, 1]:.3f})"
         return out
 
     # -- editing in the window --------------------------------------------------------
+
+    @staticmethod
+    def buttons(p: CurveParams) -> tuple[str, ...]:
+        return (bsp.INSERT,) if p.kind == "bspline" else ()
+
+    @staticmethod
+    def press(p: CurveParams, button: str) -> CurveParams:
+        """The B-spline's "insert knot at t" (Boehm): the same curve, one more control point."""
+        return bsp.with_knot(p, p.t) if button == bsp.INSERT and p.kind == "bspline" else p
 
     @staticmethod
     def handles(p: CurveParams) -> np.ndarray:
@@ -197,10 +267,16 @@ class CurveScene(Scene):
         new = [pts[-1] + step * (i + 1) for i in range(count)]
         weights = p.weights + (1.0,) * count if p.weights else ()
         points = tuple(map(tuple, np.round(np.vstack([pts, new]), 6).tolist()))
-        return dataclasses.replace(p, points=points, weights=weights, preset="custom")
+        return dataclasses.replace(p, points=points, weights=weights, preset="custom", **_reknot(p))
 
     @staticmethod
     def remove_point(p: CurveParams) -> CurveParams:
         count = 3 if p.kind == "piecewise" else 1
-        keep = max(len(p.points) - count, 4 if p.kind == "piecewise" else 1)
-        return dataclasses.replace(p, points=p.points[:keep], weights=p.weights[:keep] if p.weights else ())
+        keep = max(len(p.points) - count, 4 if p.kind == "piecewise" else p.degree + 1 if p.kind == "bspline" else 1)
+        return dataclasses.replace(p, points=p.points[:keep], weights=p.weights[:keep] if p.weights else (),
+                                   **_reknot(p))
+
+
+def _reknot(p: CurveParams) -> dict:
+    """A point added or removed: custom knots no longer fit the count; open-uniform ones do."""
+    return {"knots": "open-uniform", "knot_values": ()} if p.kind == "bspline" and p.knots == "custom" else {}

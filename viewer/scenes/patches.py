@@ -3,12 +3,15 @@ the quads domain) or evaluated on the CPU (batched numpy) and uploaded as triang
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from functools import lru_cache, partial
 
 import numpy as np
 
 from geometry.bezier import patch_point, read_bpt, tessellate
+from geometry.bezier.bspline_patch import bspline_patch_to_bezier
+from geometry.bezier.twist import twist_parallelograms, twists
 from geometry.normals import split_facets
 from viewer.params import Numbers, param
 from viewer.resources import asset_dir
@@ -16,6 +19,9 @@ from geometry.mesh import TriMesh
 from viewer.scenes.base import Draw, GpuPatches, Lines, Scene, SceneGeometry, Source
 
 NET_COLOR = (0.78, 0.18, 0.12)
+TWIST_COLOR = (0.10, 0.55, 0.20)
+TWIST_FIGURE = (0.35, 0.35, 0.40)
+BEZIER_NET_COLOR = (0.15, 0.35, 0.80)
 ISO_SEGMENTS = 32
 
 
@@ -40,14 +46,32 @@ class BicubicParams:
     normals: str = param("vertex", **NORMALS)
     control_net: bool = param(False, help="Show the 4x4 control nets", label="control nets")
     isolines: int = param(0, min=0, max=16, step=1, help="Isoparametric lines per patch and direction (0: none)")
+    twist: bool = param(False, help="The twist vectors ∂²S/∂u∂v at each patch's corners (arrows, a ninth of their "
+                                    "length: b11 − P11), and the parallelogram b00 b10 P11 b01 that b11 would "
+                                    "complete without twist")
 
 
-def control_net(control: np.ndarray) -> list[Lines]:
+def control_net(control: np.ndarray, label: str = "control nets (4 x 4 points)", color=NET_COLOR) -> list[Lines]:
     """Rows and columns of each control grid as segments, and the control points as dots."""
     rows = np.stack([control[:, :, :-1], control[:, :, 1:]], axis=3).reshape(-1, 3)
     cols = np.stack([control[:, :-1, :], control[:, 1:, :]], axis=3).reshape(-1, 3)
-    return [Lines(np.concatenate([rows, cols]), "lines", NET_COLOR, 1.2, label="control nets (4 x 4 points)"),
-            Lines(control.reshape(-1, 3), "points", NET_COLOR, 5.0, label="control nets (4 x 4 points)")]
+    return [Lines(np.concatenate([rows, cols]), "lines", color, 1.2, label=label),
+            Lines(control.reshape(-1, 3), "points", color, 5.0, label=label)]
+
+
+def twist_lines(control: np.ndarray) -> list[Lines]:
+    """The course's twist picture at every corner of every patch: the parallelogram b00, b10,
+    P11 = b10 + b01 − b00, b01 (thin), and the twist vector drawn from the corner as an arrow of a
+    ninth of its length, which is b11 − P11 up to sign (geometry/bezier/twist.py); with no twist
+    the arrow vanishes and b11 sits on P11."""
+    figures = twist_parallelograms(control).reshape(-1, 4, 3)  # (P * 4 corners, 4 points)
+    edges = np.stack([figures, np.roll(figures, -1, axis=1)], axis=2).reshape(-1, 3)
+    corner = figures[:, 0]
+    tip = corner + (twists(control) / 9.0).reshape(-1, 3)  # ∂²S/∂u∂v of a bicubic is 9 (b11 − P11) ± ...
+    arrows = np.stack([corner, tip], axis=1).reshape(-1, 3)
+    return [Lines(edges, "lines", TWIST_FIGURE, 1.0, label="twist parallelograms (b00 b10 P11 b01)"),
+            Lines(arrows, "lines", TWIST_COLOR, 2.5, label="twist vectors / 9 at the corners"),
+            Lines(tip, "points", TWIST_COLOR, 6.0, label="twist vectors / 9 at the corners")]
 
 
 def cpu_isolines(control: np.ndarray, lines: int) -> Lines:
@@ -74,6 +98,11 @@ def patch_geometry(control: np.ndarray, p: BicubicParams, name: str = "patches")
     level, count = p.tess_level, len(control)
     info = {"patches": count, "tessellated triangles": count * 2 * level * level}
     lines = control_net(control) if p.control_net else []
+    if p.twist:
+        lines += twist_lines(control)
+        t = twists(control)
+        info["twist at (0,0) of patch 0"] = "(" + ", ".join(f"{x:.3g}" for x in t[0, 0]) + ")"
+        info["largest twist"] = f"{np.linalg.norm(t, axis=-1).max():.3g}"
     if p.evaluation == "gpu":
         info["evaluation"] = "GPU: tessellation control + evaluation shaders"
         geometry = SceneGeometry(np.zeros((0, 3)), np.zeros((0, 3)), [], flat=p.normals == "facet", info=info,
@@ -109,6 +138,7 @@ class TeapotScene(Scene):
         "facet": {"teapot": {"tess_level": 3, "normals": "facet"}},
         "control-net": {"teapot": {"control_net": True, "tess_level": 10}},
         "isolines": {"teapot": {"isolines": 5, "tess_level": 10}},
+        "twist": {"teapot": {"twist": True, "tess_level": 10}},
     }
 
     def build(self, p: TeapotParams) -> SceneGeometry:
@@ -122,6 +152,12 @@ def _wave() -> tuple[float, ...]:
 
 @dataclass(frozen=True)
 class PatchParams(BicubicParams):
+    kind: str = param("bezier", choices=("bezier", "bspline"),
+                      help="The 16 points as a Bézier patch's control net, or as a uniform bicubic B-spline's "
+                           "(the patch over its middle span, drawn through its Bézier form)")
+    bezier_net: bool = param(True, label="Bézier net",
+                             help="B-spline: the control net of the same patch in Bézier form, overlaid",
+                             visible_when={"kind": "bspline"})
     tess_level: int = param(16, min=1, max=64, step=1, help="Tessellation level: the patch becomes 2 L^2 triangles",
                           label="tessellation")
     control_net: bool = param(True, help="Show the 4x4 control net", label="control net")
@@ -132,13 +168,26 @@ class PatchParams(BicubicParams):
 
 class PatchScene(Scene):
     name = "patch"
-    title = "One bicubic Bézier patch with its control net"
+    title = "One bicubic Bézier (or B-spline) patch with its control net"
     Params = PatchParams
-    presets = {"default": {}, "flat-saddle": {"patch": {"heights": (1, 0.3, -0.3, -1, 0.3, 0.1, -0.1, -0.3,
+    presets = {"default": {}, "bspline": {"patch": {"kind": "bspline"}}, "twist": {"patch": {"twist": True}},
+               "flat-saddle": {"patch": {"heights": (1, 0.3, -0.3, -1, 0.3, 0.1, -0.1, -0.3,
                                                                     -0.3, -0.1, 0.1, 0.3, -1, -0.3, 0.3, 1)}}}
 
     def build(self, p: PatchParams) -> SceneGeometry:
         g = np.linspace(-1.5, 1.5, 4)
         y, x = np.meshgrid(g, g, indexing="ij")  # row i runs along y, column j along x
         control = np.stack([x, y, np.reshape(p.heights, (4, 4))], axis=-1)[None]
-        return patch_geometry(control, p, "patch")
+        if p.kind == "bezier":
+            return patch_geometry(control, p, "patch")
+        # the uniform bicubic B-spline patch is a Bézier patch with other control points (the
+        # basis change of geometry/bezier/bspline_patch.py), so the GPU's Bézier shaders draw it
+        bezier = bspline_patch_to_bezier(control[0])[None]
+        geometry = patch_geometry(bezier, dataclasses.replace(p, control_net=False), "patch-bspline")
+        if p.control_net:
+            geometry.lines[:0] = control_net(control, "B-spline control net (4 x 4 points)")
+        if p.bezier_net:
+            geometry.lines += control_net(bezier, "its Bézier form's net", BEZIER_NET_COLOR)
+        geometry.frame = control.reshape(-1, 3)  # the B-spline net reaches beyond its patch
+        geometry.info["kind"] = "uniform bicubic B-spline, through its Bézier form"
+        return geometry

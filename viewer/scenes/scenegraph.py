@@ -39,7 +39,8 @@ class SceneGraphParams:
                     help="glTF scenes are y-up (the format says so); the view is z-up, so WORLD turns them 90° about x",
                     visible_when={"file": Not("")})
     time: float = param(0.0, min=0.0, max=100.0, step=0.05,
-                        help="Solar system: days of orbits and spins", visible_when={"example": "solar"})
+                        help="Solar system: years (the earth orbits once a year); the panel's play button moves it",
+                        visible_when={"example": "solar"})
     lamp_base: float = param(-70.0, min=-180.0, max=180.0, step=1.0, label="lamp base °",
                              help="Table: the lamp's turn about its base", visible_when={"example": "table"})
     lamp_arm: float = param(-35.0, min=-90.0, max=90.0, step=1.0, label="lamp arm °",
@@ -187,6 +188,9 @@ class SceneGraphScene(Scene):
         geometry.frame = frame_points(graph)
         if edited:
             geometry.info["edited"] = ", ".join(graph.path(i) for i in edited)
+        if not p.file and p.example == "robot":  # the chain's point: where its end is in the world
+            effector = graph.world(graph.find("effector"))[:3, 3]
+            geometry.info["end effector (world)"] = "(" + ", ".join(f"{v:.4f}" for v in effector) + ")"
         if warnings:
             geometry.info["glTF"] = "; ".join(warnings)
         if p.bounds != "none":

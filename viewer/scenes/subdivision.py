@@ -63,7 +63,8 @@ class SubdivisionParams:
     scheme: str = param("catmull-clark", choices=SCHEMES, help="Subdivision scheme")
     level: int = param(2, min=0, max=MAX_LEVEL, step=1, help="Subdivision steps (refused above the face budget)")
     cage: bool = param(True, help="Show the control cage (the base mesh's edges)")
-    edges: bool = param(False, help="Show the polygon edges of the result (quads stay quads)")
+    edges: bool = param(False, help="Show the polygon edges of the result (Catmull-Clark's quads stay quads, "
+                                    "Doo-Sabin's polygons stay polygons)")
     normals: str = param("vertex", choices=("vertex", "facet", "file"),
                          help="Averaged vertex normals, facet normals, or the OBJ file's own normals (level 0)")
     up: str = param("y", choices=("y", "z"), help="The up axis of OBJ files (most are y-up; the view is z-up)",
@@ -196,6 +197,8 @@ def origin(name: str, stamp: float, up: str, orient: bool, scheme: str, level: i
     count is that base vertex (moved by the scheme's mask); Catmull-Clark's and the midpoint
     scheme's faces each hold one face point, which names the parent face, level by level."""
     meshes = [subdivided(name, stamp, up, orient, scheme, k) for k in range(level + 1)]
+    if scheme == "doo-sabin":
+        return doo_sabin_origin([as_polymesh(m) for m in meshes], kind, index)
     counts = [m.n_vertices for m in meshes]
     if kind == "vertex":
         if index < counts[0]:
@@ -212,6 +215,33 @@ def origin(name: str, stamp: float, up: str, orient: bool, scheme: str, level: i
             return None
         face = int(points[0]) - counts[k - 1]
     return f"from base face {face}"
+
+
+def doo_sabin_origin(meshes: list, kind: str, index: int) -> str | None:
+    """Where a Doo–Sabin element comes from (geometry/subdivision/doo_sabin.py numbers them so):
+    vertex k of a level is corner k of the level below; its first F faces are the faces below,
+    in order, then one quad per interior edge, then one face per interior vertex."""
+    level = len(meshes) - 1
+    if level == 0 or kind not in ("vertex", "face"):
+        return None
+    k, what = level, ""
+    if kind == "vertex":  # corner `index` of level - 1: it lies in that level's face ...
+        below = meshes[k - 1]
+        index = int(below.corner_face[index])
+        k, what = k - 1, "a corner of "
+    while k > 0:
+        n_below = meshes[k - 1].n_faces
+        if index >= n_below:
+            made_by = "an edge" if index < n_below + _interior_edges(meshes[k - 1]) else "a vertex"
+            return f"{what}a face made for {made_by} of level {k - 1}"
+        k -= 1
+    return f"{what}base face {index}" if what else f"from base face {index}"
+
+
+def _interior_edges(poly) -> int:
+    from geometry.connectivity.edges import edge_table
+
+    return int((edge_table(poly.face_indices, poly.face_sizes, poly.n_vertices).face_count == 2).sum())
 
 
 @lru_cache(maxsize=64)
@@ -292,7 +322,7 @@ def _edges(mesh) -> np.ndarray:
 
 class SubdivisionScene(Scene):
     name = "subdivision"
-    title = "Subdivision surfaces: Loop, Catmull-Clark, Butterfly, √3"
+    title = "Subdivision surfaces: Loop, Catmull-Clark, Butterfly, √3, Doo-Sabin"
     Params = SubdivisionParams
     presets = {
         **{f"cube-cc-{k}": {"subdivision": {"level": k, "edges": True}} for k in range(4)},
@@ -307,6 +337,8 @@ class SubdivisionScene(Scene):
                             "display": {"wireframe": True}},
         "octahedron-butterfly": {"subdivision": {"mesh": "octahedron", "scheme": "butterfly", "level": 2, "edges": True}},
         "octahedron-sqrt3": {"subdivision": {"mesh": "octahedron", "scheme": "sqrt3", "level": 2, "edges": True}},
+        # the dual scheme: a face per face, edge and vertex; the cube's limit is smooth
+        "cube-doo-sabin": {"subdivision": {"mesh": "cube", "scheme": "doo-sabin", "level": 3, "edges": True}},
     }
 
     @staticmethod
