@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import argparse
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -33,25 +32,11 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from connectivity import cpu_name  # noqa: E402
-from timing import median_ms  # noqa: E402
+from timing import interleaved_ms, median_ms  # noqa: E402
 
 from geometry.bezier import de_boor  # noqa: E402
 
 SAMPLES = 10_000
-
-
-def interleaved_ms(fns: dict[str, callable], repeat: int, warmup: int = 2) -> dict[str, float]:
-    """Median ms of each callable over `repeat` rounds, every round calling each once in turn."""
-    for _ in range(warmup):
-        for fn in fns.values():
-            fn()
-    times = {name: [] for name in fns}
-    for _ in range(repeat):
-        for name, fn in fns.items():
-            t = time.perf_counter()
-            fn()
-            times[name].append(time.perf_counter() - t)
-    return {name: float(np.median(t) * 1e3) for name, t in times.items()}
 
 
 def curve(p: int, n: int, seed: int = 0, order: str = "even"):

@@ -17,3 +17,18 @@ def median_ms(fn, repeat: int, warmup: int = 1) -> float:
         fn()
         times.append(time.perf_counter() - t)
     return float(np.median(times) * 1e3)
+
+
+def interleaved_ms(fns: dict, repeat: int, warmup: int = 1) -> dict[str, float]:
+    """Median ms of each callable over `repeat` rounds, each round running every callable once in
+    turn: ours and a peer's alternate, so a noisy machine slows both alike."""
+    for _ in range(warmup):
+        for fn in fns.values():
+            fn()
+    times = {name: [] for name in fns}
+    for _ in range(repeat):
+        for name, fn in fns.items():
+            t = time.perf_counter()
+            fn()
+            times[name].append(time.perf_counter() - t)
+    return {name: float(np.median(t) * 1e3) for name, t in times.items()}

@@ -99,6 +99,15 @@ CASES = {
     "patch-bspline": Case("patch", "bspline", {"patch": {"kind": "bezier"}}),
     "patch-twist": Case("patch", "twist", {"patch": {"twist": False}}),
     "subdivision-doo-sabin": Case("subdivision", "cube-doo-sabin", {"subdivision": {"level": 1}}),
+    # surfaces of revolution and sweeps; Frenet and rotation-minimizing frames on the S-curve
+    "revolve-vase": Case("revolve", "vase", {"revolve": {"segments": 12}}),
+    "revolve-torus": Case("revolve", "torus", {"revolve": {"angle": 270.0}}),
+    "revolve-sphere": Case("revolve", "sphere", {"revolve": {"samples": 5}}),
+    "revolve-half-vase": Case("revolve", "half-vase", {"revolve": {"angle": 300.0}}),
+    "sweep-helix": Case("sweep", "helix", {"sweep": {"section": "circle"}}),
+    "sweep-inflection-frenet": Case("sweep", "inflection-frenet", {"sweep": {"frames": "rmf"}}, size=400),
+    "sweep-inflection-rmf": Case("sweep", "inflection-rmf", {"sweep": {"frames": "frenet"}}, size=400),
+    "sweep-extrude-twist": Case("sweep", "extrude-twist", {"sweep": {"twist": 0.0}}),
     # scene graphs: each example, the bounds overlay by depth, a selected node, an edited joint
     "scenegraph-table": Case("scenegraph", "table", {"scenegraph": {"lamp_arm": 30.0}}),
     "scenegraph-bounds": Case("scenegraph", "table-bounds", {"scenegraph": {"bounds": "spheres"}}, size=400),

@@ -343,7 +343,7 @@ def test_scenes_prints_values_as_the_input_takes_them_in_aligned_columns(capsys)
     assert "the path of a file" in mesh and "a number" not in mesh
     # every row's "=" and its value column start where every other row's do
     assert len({r.index(" = ") for r in rows}) == 1
-    value_col = {len(r) - len(r[r.index(" = ") + 3:].lstrip(" ")) for r in rows if "curve.weights " not in r}
+    value_col = {len(r) - len(r[r.index(" = ") + 3:].lstrip(" ")) for r in rows}
     describe = {r.index(d) for r in rows for d in ("an integer", "a number", "one of", "true or false", "a color")
                 if d in r and r.index(d) > r.index(" = ")}
     assert len(value_col) == 1 and len(describe) == 1

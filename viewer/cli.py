@@ -197,12 +197,14 @@ def _format_value(value, limit: int = 40) -> str:
     booleans true/false."""
     if isinstance(value, bool):
         return "true" if value else "false"
+    if isinstance(value, tuple) and not value:
+        return '""'  # an empty list (no weights, no knots), as a shell takes it: --set curve.weights=""
     if isinstance(value, tuple):
         text = "; ".join(",".join(f"{c:g}" for c in v) for v in value) if value and isinstance(value[0], tuple) \
             else ",".join(f"{c:g}" for c in value)
         return text if len(text) <= limit else text[: limit - 3] + "..."
     if value == "":
-        return '""'  # empty text (no file, no node), as a shell takes it: --set scenegraph.node=""
+        return '""'  # empty text (no file, no node), as above
     return str(value)
 
 

@@ -125,6 +125,8 @@ class ParamSpec:
     def parse(self, text: str, where: str) -> Any:
         """Convert command-line text to this parameter's type, then validate."""
         t = text.strip()
+        if t in ('""', "''") and (self.type is str or self.is_list):
+            t = ""  # empty, as `tessera scenes` shows it, typed with its quotes kept
         try:
             if self.type is bool:
                 low = t.lower()

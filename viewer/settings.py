@@ -107,7 +107,7 @@ class Settings:
         raise SettingsError(f"unknown section {shown(name)} for scene {self.scene!r}; "
                             f"{did_you_mean(name, list(valid))}valid sections: {', '.join(valid)}")
 
-    def with_values(self, section: str, **values) -> "Settings":
+    def with_values(self, section: str, /, **values) -> "Settings":  # positional: a key may be named "section"
         """A copy with some keys of one section replaced (values validated)."""
         current = self.section(section)
         checked = {k: spec_of(type(current), k, section).check(v, f"{section}.{k}") for k, v in values.items()}

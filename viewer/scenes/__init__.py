@@ -7,17 +7,20 @@ from viewer.scenes.base import Draw, Scene, SceneGeometry
 from viewer.scenes.curve import CurveScene
 from viewer.scenes.patches import PatchScene, TeapotScene
 from viewer.scenes.resample import ResampleScene
+from viewer.scenes.revolve import RevolveScene
 from viewer.scenes.scenegraph import SceneGraphScene
 from viewer.scenes.shapes import ShapesScene
 from viewer.scenes.simplify import SimplifyScene
 from viewer.scenes.smooth import SmoothScene
 from viewer.scenes.sphere import SphereScene
 from viewer.scenes.subdivision import SubdivisionScene
+from viewer.scenes.sweep import SweepScene
 from viewer.scenes.terrain import TerrainScene
 
 SCENES: dict[str, type[Scene]] = {
     cls.name: cls for cls in (ShapesScene, SphereScene, CurveScene, TeapotScene, PatchScene, SubdivisionScene, TerrainScene,
-                              SimplifyScene, ResampleScene, SmoothScene, SceneGraphScene)
+                              SimplifyScene, ResampleScene, SmoothScene, SceneGraphScene, RevolveScene,
+                              SweepScene)
 }
 
 
