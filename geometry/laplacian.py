@@ -21,7 +21,7 @@ from typing import NamedTuple
 import numpy as np
 import scipy.sparse as sp
 
-from .connectivity import edge_table, tri_next
+from .connectivity import boundary_vertex_mask, closed_rings, edge_counts, sorted_side_keys
 from .errors import GeometryError
 from .mesh import TriMesh
 
@@ -35,17 +35,37 @@ class Topology(NamedTuple):
 
 
 def topology(mesh: TriMesh) -> Topology:
-    """Unique edges and boundary vertices from one edge table (mesh core)."""
+    """Unique edges and boundary vertices from one sort of the edge keys (mesh core's
+    `edge_counts`: the operators need no corner -> edge map, so no argsort)."""
     mesh = as_trimesh(mesh)
     v, f = mesh.n_vertices, mesh.faces
-    table = edge_table(f.reshape(-1), np.full(len(f), 3), v, tri_next(len(f)))
+    edges, face_count = edge_counts(f, v)
     boundary = np.zeros(v, dtype=bool)
-    boundary[table.edges[table.face_count == 1].ravel()] = True
-    if np.any(table.face_count > 2):
-        e = table.edges[np.argmax(table.face_count > 2)]
+    boundary[edges[face_count == 1].ravel()] = True
+    if np.any(face_count > 2):
+        e = edges[np.argmax(face_count > 2)]
         raise GeometryError(f"edge ({e[0]}, {e[1]}) has more than two faces: the Laplacians need a manifold mesh")
     unused = np.bincount(f.ravel(), minlength=v) == 0
-    return Topology(table.edges, boundary, unused)
+    return Topology(edges, boundary, unused)
+
+
+class VertexFlags(NamedTuple):
+    """Topology's per-vertex facts without the edge list (what the curvatures read)."""
+
+    boundary: np.ndarray  # (V,) bool
+    unused: np.ndarray  # (V,) bool
+
+
+def vertex_flags(mesh: TriMesh) -> VertexFlags:
+    """Boundary and unused vertices from one value sort of the edge keys (mesh core's
+    `boundary_vertex_mask`), the same as `topology`'s at a fraction of its cost; a mesh with an
+    edge of more than two faces raises `topology`'s error."""
+    mesh = as_trimesh(mesh)
+    v, f = mesh.n_vertices, mesh.faces
+    keys = sorted_side_keys(f, v, compact=True)
+    if len(keys) > 2 and np.any(keys[2:] == keys[:-2]):  # a run of three equal keys: a non-manifold edge
+        topology(mesh)  # raises, naming the edge
+    return VertexFlags(boundary_vertex_mask(f, v, keys), np.bincount(f.ravel(), minlength=v) == 0)
 
 
 def as_trimesh(mesh) -> TriMesh:
@@ -59,36 +79,85 @@ def as_trimesh(mesh) -> TriMesh:
 def edge_vectors(p: np.ndarray, f: np.ndarray) -> np.ndarray:
     """(3 xyz, 3, F): edge k of each face runs from corner k+1 to corner k+2 (opposite corner k).
 
-    Gathered one coordinate at a time: 1-D takes are several times faster than a fancy index of
-    the (V, 3) array, and this is most of the operators' cost."""
+    Gathered one coordinate at a time with contiguous index columns: 1-D takes are several times
+    faster than a fancy index of the (V, 3) array (and a take with a strided index copies it
+    first), and this is most of the operators' cost."""
     out = np.empty((3, 3, len(f)))
+    ft = np.ascontiguousarray(np.asarray(f).T)
+    pt = np.ascontiguousarray(np.asarray(p, dtype=float).T)
     for d in range(3):  # the three coordinates, not a loop over elements
-        x = np.ascontiguousarray(p[:, d])
-        c0, c1, c2 = x.take(f[:, 0]), x.take(f[:, 1]), x.take(f[:, 2])
+        x = pt[d]
+        c0, c1, c2 = x.take(ft[0]), x.take(ft[1]), x.take(ft[2])
         np.subtract(c2, c1, out=out[d, 0])
         np.subtract(c0, c2, out=out[d, 1])
         np.subtract(c1, c0, out=out[d, 2])
     return out
 
 
-def corner_cotangents(p: np.ndarray, f: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def corner_cotangents(p: np.ndarray, f: np.ndarray, lengths: bool = True
+                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
     """(F, 3) cotangent of the angle at each corner, (F,) twice the triangle areas and (F, 3)
-    the squared length of the edge opposite each corner.
+    the squared length of the edge opposite each corner (None with lengths=False: the angles
+    alone do not need them).
 
     At corner k the two edges leaving it are −e_{k+2}... (e_{k+1} reversed and e_{k+2}), so
     cot_k = −e_{k+1}·e_{k+2} / |e_1 × e_2|; a zero-area face gets cot 0 (its angles are undefined
-    and it must not add an infinite weight)."""
+    and it must not add an infinite weight). In-place products: fewer temporaries of F doubles;
+    the (F, 3) arrays are views of (3, F) ones, so each corner's column is contiguous to write
+    and `cotangent_from_weights`' transpose is free."""
     e = edge_vectors(p, f)
-    (x1, y1, z1), (x2, y2, z2) = e[:, 1], e[:, 2]
-    dbl = np.sqrt((y1 * z2 - z1 * y2) ** 2 + (z1 * x2 - x1 * z2) ** 2 + (x1 * y2 - y1 * x2) ** 2)
-    dot = lambda i, j: e[0, i] * e[0, j] + e[1, i] * e[1, j] + e[2, i] * e[2, j]  # noqa: E731
-    cot = np.empty((len(f), 3))
+    dbl, t = _double_areas(e)
     inv = np.zeros_like(dbl)
     np.divide(-1.0, dbl, out=inv, where=dbl > 0)
+    cot = np.empty((3, len(f)))
     for k in range(3):  # the three corners of every face at once
-        np.multiply(dot((k + 1) % 3, (k + 2) % 3), inv, out=cot[:, k])
-    l2 = np.stack([dot(0, 0), dot(1, 1), dot(2, 2)], axis=1)
-    return cot, dbl, l2
+        _dot(e, (k + 1) % 3, (k + 2) % 3, cot[k])
+        cot[k] *= inv
+    if not lengths:
+        return cot.T, dbl, None
+    l2 = np.empty((3, len(f)))
+    for k in range(3):
+        _dot(e, k, k, l2[k])
+    return cot.T, dbl, l2.T
+
+
+def corner_angle_sums(p: np.ndarray, f: np.ndarray, n: int) -> np.ndarray:
+    """(V,) the sum of the interior angles at each vertex, θ = atan2(|e1 × e2|, −e_i · e_j) per
+    corner (accurate near 0 and π, where acos of a dot product is not); a zero-area face has no
+    angles (0, as in normals.py). The angles alone: no cotangents, no lengths."""
+    e = edge_vectors(p, f)
+    dbl, t = _double_areas(e)
+    ang = np.empty((len(f), 3))
+    for k in range(3):  # the three corners of every face at once
+        np.negative(_dot(e, (k + 1) % 3, (k + 2) % 3, t), out=t)
+        np.arctan2(dbl, t, out=ang[:, k])
+    ang[dbl == 0] = 0.0
+    return np.bincount(np.asarray(f).ravel(), weights=ang.ravel(), minlength=n)
+
+
+def _double_areas(e: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(F,) |e1 × e2| (twice the areas) from `edge_vectors`, and a scratch array of F doubles."""
+    (x1, y1, z1), (x2, y2, z2) = e[:, 1], e[:, 2]
+    sq = y1 * z2
+    sq -= z1 * y2
+    sq *= sq
+    t = z1 * x2
+    t -= x1 * z2
+    t *= t
+    sq += t
+    np.multiply(x1, y2, out=t)
+    t -= y1 * x2
+    t *= t
+    sq += t
+    return np.sqrt(sq, out=sq), t
+
+
+def _dot(e: np.ndarray, i: int, j: int, out: np.ndarray) -> np.ndarray:
+    """out = e_i · e_j per face, summed x + y + z in that order."""
+    np.multiply(e[0, i], e[0, j], out=out)
+    out += e[1, i] * e[1, j]
+    out += e[2, i] * e[2, j]
+    return out
 
 
 def cotangent_laplacian(mesh: TriMesh) -> sp.csr_matrix:
@@ -129,7 +198,10 @@ def mixed_areas(cot: np.ndarray, dbl: np.ndarray, l2: np.ndarray) -> np.ndarray:
     """`voronoi_areas` from the corner cotangents, double areas and squared opposite lengths."""
     # corner i's region touches the edges to i+1 (opposite i+2) and to i+2 (opposite i+1)
     part = cot * l2  # |opposite edge|² cot(angle): edge-of-corner term
-    area = (np.roll(part, -1, axis=1) + np.roll(part, -2, axis=1)) / 8.0
+    area = np.empty_like(part)
+    for i in range(3):  # column by column: np.roll would copy the whole array twice
+        np.add(part[:, (i + 1) % 3], part[:, (i + 2) % 3], out=area[:, i])
+    area /= 8.0
     obtuse = cot < 0
     tri = 0.5 * dbl
     bad = obtuse.any(axis=1)
@@ -137,15 +209,62 @@ def mixed_areas(cot: np.ndarray, dbl: np.ndarray, l2: np.ndarray) -> np.ndarray:
     return area
 
 
-def cotangent_operators(mesh: TriMesh) -> tuple[sp.csr_matrix, np.ndarray]:
+class CotangentPattern:
+    """Where the cotangent Laplacian of one connectivity stores each corner's weight: the CSR
+    pattern (each vertex's closed one-ring, mesh core) and, per corner, the two data slots of its
+    opposite edge. Positions that change on fixed faces (the noise slider) then cost one
+    bincount into the data instead of a COO -> CSR conversion (sort, duplicate sum), and give
+    the same matrix bit for bit: an interior edge's two weights are summed as two terms either
+    way, and the diagonal is the same −Σ."""
+
+    def __init__(self, faces: np.ndarray, edges: np.ndarray, n: int):
+        ring = closed_rings(edges, n)
+        self.n, self.nnz = n, len(ring.indices)
+        f32 = np.asarray(faces).astype(np.int32)
+        # corner k's opposite edge runs (k+1, k+2), in cotangent_from_weights' order
+        self.a = np.concatenate([f32[:, 1], f32[:, 2], f32[:, 0]])
+        self.b = np.concatenate([f32[:, 2], f32[:, 0], f32[:, 1]])
+        # a face with a repeated vertex would put a weight on the diagonal: such meshes take the COO path
+        self.exact = not np.any(self.a == self.b)
+        key = ring.rows() * n + ring.indices  # ascending: rows, then columns within a row
+        a, b = self.a.astype(np.int64), self.b.astype(np.int64)
+        self.slots = np.searchsorted(key, np.concatenate([a * n + b, b * n + a]))
+        self.diag = ring.offsets[:-1] + np.bincount(np.asarray(edges)[:, 1], minlength=n)
+        self.indices, self.indptr = ring.indices.astype(np.int32), ring.offsets.astype(np.int32)
+
+    def matrix(self, w: np.ndarray) -> sp.csr_matrix:
+        """The symmetric Laplacian of per-corner weights w (F, 3), as `cotangent_from_weights`."""
+        wt = np.ascontiguousarray(w.T).ravel()
+        data = np.bincount(self.slots, weights=np.concatenate([wt, wt]), minlength=self.nnz)
+        data[self.diag] = -np.bincount(self.a, weights=wt, minlength=self.n) - np.bincount(self.b, weights=wt,
+                                                                                           minlength=self.n)
+        # the index arrays copied: a caller may prune its matrix in place (eliminate_zeros), which
+        # must not reach the pattern the next matrix is built on
+        out = sp.csr_matrix((data, self.indices.copy(), self.indptr.copy()), shape=(self.n, self.n))
+        out.has_canonical_format = True
+        return out
+
+
+def cotangent_operators(mesh: TriMesh, pattern: CotangentPattern | None = None) -> tuple[sp.csr_matrix, np.ndarray]:
     """The cotangent Laplacian and the mixed Voronoi areas (the mass matrix's diagonal) from one
-    pass over the faces: both read the same corner cotangents."""
+    pass over the faces: both read the same corner cotangents. `pattern`: the connectivity's
+    `CotangentPattern` if kept (same result, cheaper for new positions on the same faces)."""
     mesh = as_trimesh(mesh)
-    f = mesh.faces
+    f, n = mesh.faces, mesh.n_vertices
     cot, dbl, l2 = corner_cotangents(mesh.positions, f)
-    lap = cotangent_from_weights(f, 0.5 * cot, mesh.n_vertices)
-    areas = np.bincount(f.ravel(), weights=mixed_areas(cot, dbl, l2).ravel(), minlength=mesh.n_vertices)
-    return lap, areas
+    return cotangent_from_corners(f, cot, n, pattern), areas_from_corners(f, cot, dbl, l2, n)
+
+
+def cotangent_from_corners(f: np.ndarray, cot: np.ndarray, n: int, pattern: CotangentPattern | None = None
+                           ) -> sp.csr_matrix:
+    """The cotangent Laplacian from `corner_cotangents`' cotangents (weights cot/2 per corner)."""
+    w = 0.5 * cot
+    return pattern.matrix(w) if pattern is not None and pattern.exact else cotangent_from_weights(f, w, n)
+
+
+def areas_from_corners(f: np.ndarray, cot: np.ndarray, dbl: np.ndarray, l2: np.ndarray, n: int) -> np.ndarray:
+    """(V,) the mixed Voronoi areas from `corner_cotangents`' three arrays."""
+    return np.bincount(f.ravel(), weights=mixed_areas(cot, dbl, l2).ravel(), minlength=n)
 
 
 def mass_matrix(mesh: TriMesh, kind: str = "voronoi") -> sp.dia_matrix:
@@ -174,28 +293,46 @@ def uniform_laplacian(mesh: TriMesh, fixed: np.ndarray | None = None, topo: Topo
     Rows of `fixed` vertices (a (V,) mask, e.g. the boundary) are zero, so L p leaves them still;
     so are rows of vertices no face uses."""
     mesh = as_trimesh(mesh)
-    e = (topo or topology(mesh)).edges
-    return row_normalized(e[:, 0], e[:, 1], np.ones(len(e)), mesh.n_vertices, fixed)
+    e, n = (topo or topology(mesh)).edges, mesh.n_vertices
+    if np.any(e[:, 0] == e[:, 1]):  # a face repeating a vertex: its self-loop edge meets the diagonal
+        return _uniform_coo(e[:, 0], e[:, 1], n, fixed)
+    # built as CSR arrays directly from the closed one-rings (mesh core): every stored entry is
+    # known in place, so there is no COO -> CSR sort, duplicate sum or zero elimination to pay
+    ring = closed_rings(e, n)
+    counts = np.diff(ring.offsets)  # valence + 1 (the diagonal)
+    live = counts > 1
+    if fixed is not None:
+        live &= ~np.asarray(fixed, dtype=bool)
+    inv = np.zeros(n)
+    inv[live] = 1.0 / (counts[live] - 1)
+    data = np.repeat(inv, counts)
+    # a vertex follows its smaller neighbours in its ascending row: those are the edges (x, v)
+    data[ring.offsets[:-1] + np.bincount(e[:, 1], minlength=n)] = np.where(live, -1.0, 0.0)
+    indices, offsets = ring.indices, ring.offsets
+    if not live.all():  # fixed and unused rows hold no entries (as eliminate_zeros would leave them)
+        keep = np.repeat(live, counts)
+        data, indices = data[keep], indices[keep]
+        offsets = np.zeros(n + 1, dtype=np.int64)
+        np.cumsum(np.where(live, counts, 0), out=offsets[1:])
+    out = sp.csr_matrix((data, indices.astype(np.int32), offsets.astype(np.int32)), shape=(n, n))
+    out.has_canonical_format = True  # rows ascending, no duplicates: by construction
+    return out
 
 
-def row_normalized(a, b, w, n: int, fixed=None) -> sp.csr_matrix:
-    """L = D⁻¹W − I for symmetric edge weights w on edges (a, b): each row's weights sum to one.
-
-    Rows with no weight (unused vertices) and `fixed` rows are zero."""
+def _uniform_coo(a: np.ndarray, b: np.ndarray, n: int, fixed=None) -> sp.csr_matrix:
+    """`uniform_laplacian` through COO (duplicates summed, zeros eliminated): the path for edge
+    lists with self-loops, whose entries the closed one-ring layout does not place."""
     rows = np.concatenate([a, b]).astype(np.int32)
     cols = np.concatenate([b, a]).astype(np.int32)
-    data = np.concatenate([w, w])
-    total = np.bincount(rows, weights=data, minlength=n)
+    total = np.bincount(rows, minlength=n).astype(float)
     live = total != 0
     if fixed is not None:
         live &= ~np.asarray(fixed, dtype=bool)
     inv = np.zeros(n)
     inv[live] = 1.0 / total[live]
-    data = data * inv[rows]
-    diag = -live.astype(float)
     idx = np.arange(n, dtype=np.int32)
-    out = sp.coo_matrix((np.concatenate([data, diag]), (np.concatenate([rows, idx]), np.concatenate([cols, idx]))),
-                        shape=(n, n)).tocsr()
+    data = np.concatenate([inv[rows], -live.astype(float)])
+    out = sp.coo_matrix((data, (np.concatenate([rows, idx]), np.concatenate([cols, idx]))), shape=(n, n)).tocsr()
     out.eliminate_zeros()
     return out
 

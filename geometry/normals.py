@@ -16,7 +16,7 @@ import numpy as np
 from .mesh import as_faces, as_positions
 from .validate import choice
 
-WEIGHTINGS = ("uniform", "area", "angle")
+WEIGHTINGS = ("uniform", "area", "angle", "max")
 UP = np.array([0.0, 0.0, 1.0])
 
 # A face whose sine of the angle at its first corner is below this is treated as
@@ -25,18 +25,22 @@ _DEGENERATE_SINE = 1e-12
 
 
 def _face_cross(p: np.ndarray, f: np.ndarray):
-    """Per-face (p1 - p0) x (p2 - p0) and a mask of zero-area faces. The cross product by its
-    components and the lengths by einsum: about half the time of np.cross and np.linalg.norm on
-    (F, 3) rows (82k faces: 8 ms against 15 ms), with the same products."""
-    a = p[f[:, 0]]
-    e1 = p[f[:, 1]] - a
-    e2 = p[f[:, 2]] - a
-    cross = np.empty_like(e1)
-    cross[:, 0] = e1[:, 1] * e2[:, 2] - e1[:, 2] * e2[:, 1]
-    cross[:, 1] = e1[:, 2] * e2[:, 0] - e1[:, 0] * e2[:, 2]
-    cross[:, 2] = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
-    length = np.sqrt(np.einsum("ij,ij->i", cross, cross))
-    scale = np.sqrt(np.einsum("ij,ij->i", e1, e1) * np.einsum("ij,ij->i", e2, e2))
+    """Per-face (p1 - p0) x (p2 - p0) and a mask of zero-area faces. Computed one coordinate at a
+    time on contiguous 1-D gathers (p's columns indexed by each corner): about a third of the time
+    of the same products on (F, 3) rows, which stride through memory."""
+    cross, length, degenerate = _face_cross_columns(p, f)
+    return np.stack(cross, axis=1), length, degenerate
+
+
+def _face_cross_columns(p: np.ndarray, f: np.ndarray):
+    """_face_cross with the cross product as its three (F,) coordinate columns."""
+    cols = np.ascontiguousarray(p.T)
+    i0, i1, i2 = (np.ascontiguousarray(f[:, k]) for k in range(3))
+    e1 = [c[i1] - c[i0] for c in cols]
+    e2 = [c[i2] - c[i0] for c in cols]
+    cross = (e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0])
+    length = np.sqrt(cross[0] ** 2 + cross[1] ** 2 + cross[2] ** 2)
+    scale = np.sqrt((e1[0] ** 2 + e1[1] ** 2 + e1[2] ** 2) * (e2[0] ** 2 + e2[1] ** 2 + e2[2] ** 2))
     return cross, length, length <= _DEGENERATE_SINE * scale
 
 
@@ -85,38 +89,66 @@ def corner_angles(positions, faces) -> np.ndarray:
 def vertex_normals(positions, faces, weighting="area") -> np.ndarray:
     """(V, 3) unit vertex normals, weighted sums of adjacent face normals.
 
-    `weighting` is "uniform", "area" or "angle" (Thürmer & Wüthrich 1998). Zero-area
-    faces contribute nothing; a vertex with no usable face (isolated, only degenerate
-    faces, or normals that cancel) gets (0, 0, 1).
+    `weighting` is "uniform", "area", "angle" (Thürmer & Wüthrich 1998) or "max" (Max 1999:
+    each face adds e_a × e_b / (|e_a|² |e_b|²) for its two edges at the vertex, exact for
+    vertices on a sphere, which curvature estimation needs). Zero-area faces contribute
+    nothing; a vertex with no usable face (isolated, only degenerate faces, or normals that
+    cancel) gets (0, 0, 1).
     """
     choice(weighting, "weighting", WEIGHTINGS)
     p = as_positions(positions)
     f = as_faces(faces, len(p))
     n_v = len(p)
-    cross, length, degenerate = _face_cross(p, f)
-    unit = _unit_or_zero(cross, length, degenerate)
-
-    if weighting == "uniform":
-        per_corner = np.broadcast_to(unit[:, None, :], (len(f), 3, 3))
-    elif weighting == "area":
-        # |cross| = 2·area, and the common factor 2 vanishes when normalizing
-        per_corner = np.broadcast_to((unit * length[:, None])[:, None, :], (len(f), 3, 3))
-    else:
-        per_corner = _corner_angles(p, f, degenerate)[:, :, None] * unit[:, None, :]
-
     idx = f.ravel()
-    flat = per_corner.reshape(-1, 3)
-    summed = np.stack(
-        [np.bincount(idx, weights=flat[:, k], minlength=n_v) for k in range(3)], axis=1
-    )
+    summed = np.empty((3, n_v))
+    if weighting in ("uniform", "area"):
+        # one weight per face for its three corners: summed per vertex one coordinate at a time
+        # (a bincount of contiguous values; an (F, 3, 3) array and its norms took 3x as long)
+        cross, length, degenerate = _face_cross_columns(p, f)
+        keep = ~degenerate
+        if weighting == "area":  # |cross| = 2·area, and the common factor 2 vanishes when normalizing
+            face_vectors, face_weights = [np.where(keep, c, 0.0) for c in cross], np.where(keep, length, 0.0)
+        else:
+            inv = np.divide(1.0, length, out=np.zeros_like(length), where=keep)
+            face_vectors, face_weights = [c * inv for c in cross], keep.astype(np.float64)
+        for d in range(3):
+            summed[d] = np.bincount(idx, weights=np.repeat(face_vectors[d], 3), minlength=n_v)
+        total = np.bincount(idx, weights=np.repeat(face_weights, 3), minlength=n_v)
+    else:
+        cross, length, degenerate = _face_cross(p, f)
+        if weighting == "max":
+            corner_vectors, corner_weights = _max_corners(p, f, degenerate)
+        else:
+            corner_weights = _corner_angles(p, f, degenerate)
+            unit = _unit_or_zero(cross, length, degenerate)
+            corner_vectors = [unit[:, d, None] * corner_weights for d in range(3)]  # (F, 3) each
+        for d in range(3):
+            summed[d] = np.bincount(idx, weights=corner_vectors[d].ravel(), minlength=n_v)
+        total = np.bincount(idx, weights=np.abs(corner_weights).ravel(), minlength=n_v)
     # compare against the total weight so "cancelled out" is judged relative to the mesh's scale
-    total = np.bincount(idx, weights=np.linalg.norm(flat, axis=1), minlength=n_v)
-    s_len = np.linalg.norm(summed, axis=1)
+    s_len = np.sqrt(summed[0] ** 2 + summed[1] ** 2 + summed[2] ** 2)
     ok = s_len > 1e-12 * total
-
     out = np.tile(UP, (n_v, 1))
-    out[ok] = summed[ok] / s_len[ok, None]
+    out[ok] = (summed[:, ok] / s_len[ok]).T
     return out
+
+
+def _max_corners(p: np.ndarray, f: np.ndarray, degenerate: np.ndarray):
+    """Max 1999's corner vectors (e_a × e_b / (|e_a|² |e_b|²), per coordinate, (F, 3) each) and
+    their lengths, for vertex_normals."""
+    vectors = [np.zeros((len(f), 3)) for _ in range(3)]
+    weights = np.zeros((len(f), 3))
+    for k in range(3):
+        a = p[f[:, (k + 1) % 3]] - p[f[:, k]]
+        b = p[f[:, (k + 2) % 3]] - p[f[:, k]]
+        c = np.cross(a, b)
+        denom = np.einsum("ij,ij->i", a, a) * np.einsum("ij,ij->i", b, b)
+        c /= np.where(denom > 0, denom, 1.0)[:, None]
+        c[degenerate] = 0.0
+        for d in range(3):
+            vectors[d][:, k] = c[:, d]
+        weights[:, k] = np.sqrt(np.einsum("ij,ij->i", c, c))
+    return vectors, weights
 
 
 def sphere_normals(positions, center=(0.0, 0.0, 0.0)) -> np.ndarray:

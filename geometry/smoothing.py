@@ -8,6 +8,9 @@
 - Implicit fairing (Desbrun, Meyer, Schröder & Barr 1999): (M − t L) p' = M p per step with the
   cotangent L and mixed area M (or (I − t L) p' = p with the umbrella L), unconditionally stable;
   the sparse LU factorization is cached per t.
+- `explicit_flow`: the same flow's forward Euler step p ← p + t M⁻¹ L p (Desbrun et al. 1999, §4:
+  stable only for t below about 2/λ_max), the counterpart that shows why the implicit one is used;
+  it stops at the first iterate that leaves a bound and says so (`Smoothed.diverged_at`).
 - Spectral low-pass (Taubin 1995 §6; Vallet & Lévy 2008, "Spectral geometry processing with
   manifold harmonics"): the first k eigenvectors of −L φ = λ M φ (shift-invert eigsh), p' = Φ Φᵀ M p;
   eigenpairs are cached per mesh, so moving k after the first solve is a matrix product.
@@ -28,13 +31,15 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 
 from .errors import GeometryError
-from .laplacian import Topology, as_trimesh, cotangent_operators, normalized, topology, uniform_laplacian
+from .laplacian import (CotangentPattern, Topology, areas_from_corners, as_trimesh, corner_cotangents,
+                        cotangent_from_corners, normalized, topology, uniform_laplacian)
 from .mesh import TriMesh
 from .normals import vertex_normals
 from .validate import choice, integer, number, positive
 
 WEIGHTS = ("uniform", "cotangent")
 MAX_ITERATIONS = 10_000
+DIVERGENCE = 10.0  # explicit_flow has diverged once a vertex is this many bounding-box diagonals out
 
 
 @dataclass(eq=False)
@@ -44,6 +49,7 @@ class Smoothed:
 
     mesh: TriMesh
     volumes: np.ndarray | None
+    diverged_at: int | None = None  # explicit_flow: the iteration that left the bound (mesh: the one before)
 
     @property
     def volume_change(self) -> np.ndarray | None:
@@ -57,14 +63,19 @@ class SmoothingOperators:
     sparse LU of the implicit system per (t, weights), and the Laplacian eigenpairs.
 
     `with_positions(p)` gives the operators of the same connectivity at new positions, keeping
-    what depends only on connectivity (edges, boundary, the uniform Laplacian)."""
+    what depends only on connectivity (edges, boundary, the uniform Laplacian, the cotangent
+    Laplacian's CSR pattern): all the operators derived from one mesh share those caches."""
 
-    def __init__(self, mesh: TriMesh, topo: Topology | None = None, uniform=None, *, eigen_block: int = 100):
+    def __init__(self, mesh: TriMesh, topo: Topology | None = None, uniform=None, *, eigen_block: int = 100,
+                 _shared: dict | None = None):
         self.mesh = as_trimesh(mesh)
         self.eigen_block = integer(eigen_block, "eigen_block", 1)
         self.topo = topo or topology(self.mesh)
+        # connectivity-only caches, one dict for a mesh and every with_positions of it
+        self._shared = {} if _shared is None else _shared
+        self._reused = _shared is not None
         if uniform is not None:
-            self.__dict__["uniform"] = uniform
+            self._shared["uniform"] = uniform
         self._factors: dict[tuple, object] = {}
         self._eigen: tuple[np.ndarray, np.ndarray] | None = None
         f = self.mesh.faces
@@ -80,7 +91,7 @@ class SmoothingOperators:
             raise GeometryError("with_positions needs a mesh with the same faces as the operators' mesh")
         if m.n_vertices != self.mesh.n_vertices:
             raise GeometryError(f"new positions have {m.n_vertices} rows, the mesh has {self.mesh.n_vertices}")
-        return SmoothingOperators(m, self.topo, self.__dict__.get("uniform"), eigen_block=self.eigen_block)
+        return SmoothingOperators(m, self.topo, eigen_block=self.eigen_block, _shared=self._shared)
 
     @property
     def fixed(self) -> np.ndarray:
@@ -91,27 +102,55 @@ class SmoothingOperators:
     def is_closed(self) -> bool:
         return not self.topo.boundary.any()
 
-    @cached_property
+    @property
     def uniform(self) -> sp.csr_matrix:
-        return uniform_laplacian(self.mesh, self.fixed, self.topo)
+        """The umbrella Laplacian, fixed rows zero (connectivity only: shared by with_positions)."""
+        if "uniform" not in self._shared:
+            self._shared["uniform"] = uniform_laplacian(self.mesh, self.fixed, self.topo)
+        return self._shared["uniform"]
+
+    @property
+    def pattern(self) -> CotangentPattern:
+        """Where the cotangent Laplacian stores each corner's weight (connectivity only: shared)."""
+        if "pattern" not in self._shared:
+            self._shared["pattern"] = CotangentPattern(self.mesh.faces, self.topo.edges, self.mesh.n_vertices)
+        return self._shared["pattern"]
 
     @cached_property
-    def _cot(self) -> tuple[sp.csr_matrix, np.ndarray]:
-        return cotangent_operators(self.mesh)
+    def _corners(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        # one pass of corner cotangents serves the Laplacian and the areas, each built when first
+        # asked for: a cotangent Taubin after a noise move needs no areas
+        return corner_cotangents(self.mesh.positions, self.mesh.faces)
 
-    @property
+    @cached_property
     def cotangent(self) -> sp.csr_matrix:
-        """The cotangent Laplacian (libigl's cotmatrix convention, boundary rows included)."""
-        return self._cot[0]
+        """The cotangent Laplacian (libigl's cotmatrix convention, boundary rows included); the
+        same matrix as `cotangent_operators`."""
+        # the pattern costs about one COO build and saves most of each later one: worth it once the
+        # connectivity is reused at new positions (with_positions), not for a one-off mesh
+        reuse = self._reused or "pattern" in self._shared
+        return cotangent_from_corners(self.mesh.faces, self._corners[0], self.mesh.n_vertices,
+                                      self.pattern if reuse else None)
 
-    @property
+    @cached_property
     def areas(self) -> np.ndarray:
         """(V,) the mixed Voronoi mass matrix's diagonal."""
-        return self._cot[1]
+        return areas_from_corners(self.mesh.faces, *self._corners, self.mesh.n_vertices)
 
     @cached_property
     def cotangent_step(self) -> sp.csr_matrix:
         return normalized(self.cotangent, self.fixed)
+
+    @cached_property
+    def cotangent_flow(self) -> sp.csr_matrix:
+        """M⁻¹ L (the Laplace–Beltrami operator), fixed and zero-area rows zero: the explicit flow's."""
+        live = ~self.fixed & (self.areas > 0)
+        inv = np.zeros(len(live))
+        inv[live] = 1.0 / self.areas[live]
+        out = self.cotangent.tocsr(copy=True)
+        out.data *= np.repeat(inv, np.diff(out.indptr))  # row scaling in place, as in `normalized`
+        out.eliminate_zeros()
+        return out
 
     def step_matrix(self, weights: str) -> sp.csr_matrix:
         weights = choice(weights, "weights", WEIGHTS)
@@ -122,9 +161,17 @@ class SmoothingOperators:
         theorem; > 0 for outward faces).
 
         One coordinate at a time: a 1-D take is several times faster than p[f] on (V, 3) rows, and
-        this runs once per iteration of every filter."""
+        this runs once per iteration of every filter. The dot products are einsum's, not BLAS's: a
+        BLAS dot of this size wakes its worker threads, and on a loaded 2-core machine a call then
+        waits for one to be scheduled (up to 20 ms, measured), which a slider cannot afford."""
         (x0, y0, z0), (x1, y1, z1), (x2, y2, z2) = ([pt[d].take(i) for d in range(3)] for i in self._f)
-        return float((x0 @ (y1 * z2 - z1 * y2) + y0 @ (z1 * x2 - x1 * z2) + z0 @ (x1 * y2 - y1 * x2)) / 6.0)
+        dot = lambda a, b: np.einsum("i,i->", a, b)  # noqa: E731
+        return float((dot(x0, y1 * z2 - z1 * y2) + dot(y0, z1 * x2 - x1 * z2) + dot(z0, x1 * y2 - y1 * x2)) / 6.0)
+
+    @cached_property
+    def input_volume(self) -> float:
+        """The signed volume of the operators' mesh (every filter's volumes[0]), computed once."""
+        return self.volume(np.ascontiguousarray(self.mesh.positions.T))
 
     @cached_property
     def vertex_normals(self) -> np.ndarray:
@@ -185,17 +232,26 @@ def _operators(mesh, ops: SmoothingOperators | None) -> SmoothingOperators:
     return ops
 
 
-def _run(ops: SmoothingOperators, steps, iterations: int, track: bool) -> Smoothed:
+def _run(ops: SmoothingOperators, steps, iterations: int, track: bool, guard: bool = False) -> Smoothed:
     # coordinates as rows of a (3, V) array: three 1-D sparse products are faster than one on
     # (V, 3), and the volume reads contiguous coordinates
     pt = np.ascontiguousarray(ops.mesh.positions.T)
-    vols = [ops.volume(pt)] if track else None
-    for _ in range(iterations):  # the filter's iterations: each is whole-mesh sparse products
+    vols = [ops.input_volume] if track else None
+    diverged = None
+    if guard:  # a conditionally stable filter: stop before the coordinates overflow to inf/NaN
+        lo, hi = pt.min(axis=1), pt.max(axis=1)
+        centre, bound = (lo + hi)[:, None] / 2, DIVERGENCE * max(float(np.linalg.norm(hi - lo)), 1e-300)
+    for i in range(iterations):  # the filter's iterations: each is whole-mesh sparse products
+        last = pt.copy() if guard else None
         for step in steps:
             pt = step(pt)  # may update pt in place: it is this function's own copy
+        # written as "not <=" so that NaN counts as out of bounds
+        if guard and not np.abs(pt - centre).max() <= bound:
+            pt, diverged = last, i + 1
+            break
         if track:
             vols.append(ops.volume(pt))
-    return Smoothed(TriMesh(pt.T.copy(), ops.mesh.faces), np.array(vols) if track else None)
+    return Smoothed(TriMesh(pt.T.copy(), ops.mesh.faces), np.array(vols) if track else None, diverged)
 
 
 def _check_iterations(iterations) -> int:
@@ -258,6 +314,20 @@ def implicit_fairing(mesh: TriMesh, t: float = 1e-3, iterations: int = 1, weight
     return _run(ops, [step], _check_iterations(iterations), volumes and ops.is_closed)
 
 
+def explicit_flow(mesh: TriMesh, t: float = 1e-3, iterations: int = 1, weights: str = "cotangent",
+                  *, ops: SmoothingOperators | None = None, volumes: bool = True) -> Smoothed:
+    """The forward Euler step of implicit fairing's flow with the same t: p ← p + t M⁻¹ L p
+    (cotangent; t an area) or p ← p + t L p (umbrella). Desbrun et al. 1999, §4: stable only while
+    t·λ_max < 2, so a step implicit fairing takes in one go makes this one explode. It stops at the
+    first iterate with a coordinate non-finite or more than DIVERGENCE bounding-box diagonals from
+    the input's centre and returns the one before, with `diverged_at` that iteration's number."""
+    t = positive(t, "t")
+    weights = choice(weights, "weights", WEIGHTS)
+    ops = _operators(mesh, ops)
+    lap = ops.uniform if weights == "uniform" else ops.cotangent_flow
+    return _run(ops, [_explicit(lap, t)], _check_iterations(iterations), volumes and ops.is_closed, guard=True)
+
+
 def spectral_smooth(mesh: TriMesh, k: int = 20, *, ops: SmoothingOperators | None = None,
                     volumes: bool = True) -> Smoothed:
     """Spectral low-pass (Vallet & Lévy 2008): p' = Φ_k Φ_kᵀ M p with the first k manifold
@@ -268,7 +338,7 @@ def spectral_smooth(mesh: TriMesh, k: int = 20, *, ops: SmoothingOperators | Non
     p0 = ops.mesh.positions
     p = phi @ (phi.T @ (ops.areas[:, None] * p0))
     p[ops.fixed] = p0[ops.fixed]
-    vols = np.array([ops.volume(p0.T.copy()), ops.volume(p.T.copy())]) if volumes and ops.is_closed else None
+    vols = np.array([ops.input_volume, ops.volume(p.T.copy())]) if volumes and ops.is_closed else None
     return Smoothed(TriMesh(p, ops.mesh.faces), vols)
 
 

@@ -8,6 +8,7 @@ import pytest
 
 from test_cli import run
 from viewer.scenes.smooth import SmoothParams, SmoothScene, noisy
+from viewer.scenes.subdivision import mesh_key
 from viewer.settings import Settings
 
 
@@ -57,3 +58,26 @@ def test_a_slider_preview_leaves_the_chart_for_when_it_rests():
     p = SmoothParams()
     assert SmoothScene.preview(p).chart is False and SmoothScene().build(SmoothScene.preview(p)).chart is None
     assert SmoothScene().build(p).chart is not None
+
+
+def test_the_explicit_preset_reports_divergence_and_the_implicit_one_stays_finite():
+    """The same large step (5 squared mean edge lengths, cotangent weights): forward Euler is
+    stopped and says so, its picture still finite; backward Euler stays bounded."""
+    import numpy as np
+
+    ex = SmoothScene().build(Settings.preset("smooth", "explicit-large-step").params)
+    im = SmoothScene().build(Settings.preset("smooth", "implicit-large-step").params)
+    assert ex.info["stability"].startswith("diverged after 2 iterations")
+    assert im.info["stability"] == "finite after 1 iteration"
+    size = np.ptp(noisy(*mesh_key("bunny"), 0.2, 1)[0].positions, axis=0).max()
+    for g in (ex, im):
+        assert np.isfinite(g.positions).all() and np.isfinite(g.normals).all()
+    # the shown explicit iterate (the last within the bound) is already well out of shape; the
+    # implicit result stays inside the noisy mesh's box
+    assert np.ptp(ex.positions, axis=0).max() > 2 * size
+    assert np.ptp(im.positions, axis=0).max() <= size
+    # umbrella weights, step 1: p + Lp is the one-ring average, which forward Euler takes stably
+    # (L's eigenvalues lie in [-2, 0]); so it runs to the end and says so
+    small = dataclasses.replace(Settings.preset("smooth", "explicit-large-step").params, weights="uniform", step=1.0)
+    g = SmoothScene().build(small)
+    assert g.info["stability"] == "finite after 10 iterations"

@@ -140,3 +140,69 @@ def same_direction(table: EdgeTable, face_indices: np.ndarray) -> np.ndarray:
     two = table.face_count == 2
     fi = np.asarray(face_indices)
     return np.flatnonzero(two & (fi[c1] == fi[np.where(two, c2, 0)]))
+
+
+def sorted_side_keys(faces: np.ndarray, n_vertices: int, compact: bool = False) -> np.ndarray:
+    """(3F,) the undirected keys (`edge_keys`) of every side of (F, 3) triangles, ascending.
+
+    One value sort and no argsort: numpy's vectorized sort of int64 is 2-3x faster than the
+    argsort `edge_table` needs for its corner grouping, and counting or boundary questions do
+    not need which corner a key came from. While every key fits in 31 bits (V ≤ 46,340) they are
+    formed and sorted as int32, a third faster, and returned as int64 like `edge_keys`; with
+    compact=True they stay int32 then (for callers that only compare keys or divide them by V)."""
+    f = np.asarray(faces).reshape(-1, 3)
+    n = max(int(n_vertices), 1)
+    if n * n <= np.iinfo(np.int32).max:
+        f = f.astype(np.int32)
+        # side k of a face runs from corner k to corner k+1 (tri_next's order, as in edge_table)
+        a, b = f.reshape(-1), f[:, [1, 2, 0]].reshape(-1)
+        key = np.minimum(a, b)
+        key *= np.int32(n)
+        key += np.maximum(a, b)
+        key.sort()
+        return key if compact else key.astype(np.int64)
+    key = edge_keys(f.reshape(-1), f[:, [1, 2, 0]].reshape(-1), n)
+    key.sort()
+    return key
+
+
+def _runs(sk: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(start, count) of the runs of equal values of a sorted array."""
+    new = np.empty(len(sk), dtype=bool)
+    if len(sk):
+        new[0] = True
+        np.not_equal(sk[1:], sk[:-1], out=new[1:])
+    start = np.flatnonzero(new)
+    return start, np.diff(np.append(start, len(sk)))
+
+
+def edge_counts(faces: np.ndarray, n_vertices: int, sorted_keys: np.ndarray | None = None
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """(edges (E, 2), face_count (E,)) of (F, 3) triangles: the same arrays as `edge_table`'s
+    `edges` and `face_count`, from one value sort (`sorted_side_keys`, or the given result of it)."""
+    n = max(int(n_vertices), 1)
+    sk = sorted_side_keys(faces, n) if sorted_keys is None else sorted_keys
+    start, count = _runs(sk)
+    uk = sk[start]
+    edges = np.empty((len(uk), 2), dtype=np.int64)
+    np.floor_divide(uk, n, out=edges[:, 0])
+    np.remainder(uk, n, out=edges[:, 1])
+    return edges, count
+
+
+def boundary_vertex_mask(faces: np.ndarray, n_vertices: int, sorted_keys: np.ndarray | None = None) -> np.ndarray:
+    """(V,) bool: the vertex is an end of an edge that exactly one side of the (F, 3) triangles
+    uses (`edge_table`'s face_count == 1). A key is alone where it differs from both sorted
+    neighbours, so no unique or grouping pass is needed."""
+    n = max(int(n_vertices), 1)
+    sk = sorted_side_keys(faces, n, compact=True) if sorted_keys is None else sorted_keys
+    alone = np.ones(len(sk), dtype=bool)
+    if len(sk) > 1:
+        same = sk[1:] == sk[:-1]
+        alone[1:] &= ~same
+        alone[:-1] &= ~same
+    k = sk[alone]
+    mask = np.zeros(int(n_vertices), dtype=bool)
+    mask[k // n] = True
+    mask[k % n] = True
+    return mask

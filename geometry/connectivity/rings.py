@@ -62,3 +62,26 @@ def neighbour_sum(ea: np.ndarray, eb: np.ndarray, xa: np.ndarray, xb: np.ndarray
     """(V,) Σ over the edges at each vertex of the value at the edge's other end (xa = x[ea],
     xb = x[eb], one coordinate): the one-ring sum every averaging mask starts from."""
     return np.bincount(ea, weights=xb, minlength=n_vertices) + np.bincount(eb, weights=xa, minlength=n_vertices)
+
+
+def closed_rings(edges: np.ndarray, n_vertices: int) -> CSR:
+    """Each vertex's one-ring and the vertex itself, ascending: the sparsity pattern of every
+    one-ring operator (Laplacians, averaging masks) with its diagonal, ready for a CSR matrix.
+
+    From unique (E, 2) edges with the smaller index first: one value sort of the keys row·V + col
+    of both directions and the diagonal (no lexsort or argsort, which cost several times more)."""
+    n = int(n_vertices)
+    e = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
+    key = np.empty(2 * len(e) + n, dtype=np.int64)
+    np.multiply(e[:, 0], n, out=key[: len(e)])
+    key[: len(e)] += e[:, 1]
+    np.multiply(e[:, 1], n, out=key[len(e) : 2 * len(e)])
+    key[len(e) : 2 * len(e)] += e[:, 0]
+    key[2 * len(e) :] = np.arange(n, dtype=np.int64) * (n + 1)
+    key.sort()
+    counts = valence(e[:, 0], e[:, 1], n) + 1
+    offsets = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum(counts, out=offsets[1:])
+    # the columns: each key less its row's row·V (a repeat is cheaper than an int64 division)
+    key -= np.repeat(np.arange(0, n * n, max(n, 1), dtype=np.int64)[:n], counts)
+    return CSR(offsets, key)

@@ -11,7 +11,7 @@ import pytest
 
 from geometry.errors import GeometryError
 from geometry.laplacian import (cotangent_laplacian, cotangent_operators, mass_matrix, normalized, topology,
-                                uniform_laplacian, vertex_areas)
+                                uniform_laplacian, vertex_areas, vertex_flags)
 from geometry.mesh import TriMesh
 from geometry.obj import read_obj
 from geometry.primitives import grid, icosphere
@@ -103,3 +103,75 @@ def test_bad_inputs_raise_geometry_errors():
     fin = TriMesh([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1.0]], [[0, 1, 2], [1, 0, 3], [0, 1, 4]])
     with pytest.raises(GeometryError, match=r"edge \(0, 1\) has more than two faces"):
         topology(fin)
+    with pytest.raises(GeometryError, match=r"edge \(0, 1\) has more than two faces"):
+        vertex_flags(fin)  # the curvatures' sort-only path refuses it the same way
+
+
+@pytest.mark.parametrize("name", sorted(SHIPPED) + ["cap", "grid"])
+def test_vertex_flags_equal_the_topology_s(name):
+    if name == "cap":
+        s = icosphere(3)
+        m = TriMesh(s.positions, s.faces[s.positions[s.faces].mean(axis=1)[:, 2] > 0.3])  # unused vertices too
+    else:
+        m = grid(6, 3) if name == "grid" else shipped(name)
+    t, fl = topology(m), vertex_flags(m)
+    assert np.array_equal(fl.boundary, t.boundary) and np.array_equal(fl.unused, t.unused)
+    assert (t.boundary.any() or t.unused.any()) == (name in ("cap", "grid"))
+
+
+@pytest.mark.parametrize("name", ["bunny", "cap", "grid"])
+def test_uniform_laplacian_csr_equals_a_coo_build(name):
+    """The direct CSR build against the textbook COO one (duplicates summed, zeros eliminated):
+    the same stored entries, bit for bit, with fixed and unused rows empty."""
+    import scipy.sparse as sp
+
+    if name == "cap":
+        s = icosphere(3)
+        m = TriMesh(s.positions, s.faces[s.positions[s.faces].mean(axis=1)[:, 2] > 0.3])
+    else:
+        m = grid(6, 3) if name == "grid" else shipped(name)
+    t, n = topology(m), m.n_vertices
+    a, b = t.edges[:, 0], t.edges[:, 1]
+    for fixed in (None, t.boundary):
+        rows, cols = np.concatenate([a, b, np.arange(n)]), np.concatenate([b, a, np.arange(n)])
+        deg = np.bincount(np.concatenate([a, b]), minlength=n)
+        live = (deg > 0) & (True if fixed is None else ~fixed)
+        val = np.where(rows == cols, -1.0, 1.0 / np.maximum(deg[rows], 1)) * live[rows]
+        ref = sp.coo_matrix((val, (rows, cols)), shape=(n, n)).tocsr()
+        ref.eliminate_zeros()
+        ours = uniform_laplacian(m, fixed, t)
+        assert np.array_equal(ours.indptr, ref.indptr) and np.array_equal(ours.indices, ref.indices)
+        assert np.array_equal(ours.data, ref.data)
+        assert ours.has_canonical_format
+
+
+def test_uniform_laplacian_with_a_face_repeating_a_vertex():
+    """Its self-loop edge takes the COO path: still a row-stochastic average minus the identity."""
+    m = TriMesh(np.random.default_rng(1).random((4, 3)), [[0, 1, 2], [0, 0, 3]])
+    lap = uniform_laplacian(m)
+    assert lap.has_canonical_format and np.abs(lap.sum(axis=1)).max() < 1e-15
+    assert np.allclose(lap.toarray()[3], [1, 0, 0, -1]) and np.allclose(lap.toarray()[1], [0.5, -1, 0.5, 0])
+
+
+@pytest.mark.parametrize("name", ["bunny", "cap"])
+def test_kept_operators_equal_a_fresh_build_bit_for_bit(name):
+    """SmoothingOperators at new positions (with_positions) places the cotangent weights through
+    the connectivity's CotangentPattern: the same CSR arrays and areas as cotangent_operators."""
+    if name == "cap":
+        s = icosphere(3)
+        m = TriMesh(s.positions, s.faces[s.positions[s.faces].mean(axis=1)[:, 2] > 0.3])
+    else:
+        m = shipped(name)
+    ops0 = SmoothingOperators(m)
+    moved = TriMesh(m.positions + np.random.default_rng(2).normal(0, 1e-3, m.positions.shape), m.faces)
+    for ops, mesh in ((ops0, m), (ops0.with_positions(moved), moved)):
+        lap, areas = cotangent_operators(mesh)
+        ours = ops.cotangent
+        assert np.array_equal(ours.indptr, lap.indptr) and np.array_equal(ours.indices, lap.indices)
+        assert np.array_equal(ours.data, lap.data) and np.array_equal(ops.areas, areas)
+    assert "pattern" in ops0._shared  # the second one did take the pattern path
+    # a caller pruning its matrix in place leaves the pattern intact for the next build
+    pruned = ops0.with_positions(moved).cotangent
+    pruned.data[::7] = 0.0
+    pruned.eliminate_zeros()
+    assert np.array_equal(ops0.with_positions(moved).cotangent.indices, cotangent_operators(moved)[0].indices)

@@ -182,3 +182,40 @@ def test_with_positions_shares_connectivity_and_rebuilds_geometry():
     assert abs(ops2.cotangent - ops.cotangent).max() > 1e-3
     r = taubin_smooth(noisy, iterations=10, ops=ops2)
     assert np.abs(r.mesh.positions - taubin_smooth(noisy, iterations=10).mesh.positions).max() == 0
+
+
+def test_explicit_flow_is_forward_euler_stable_below_two_over_lambda_max():
+    """explicit_flow is p + t M⁻¹ L p step by step; Desbrun et al. 1999, §4: stable for
+    t < 2/λ_max of −M⁻¹L, divergent above, where implicit fairing with the same t is not."""
+    import scipy.sparse.linalg as sla
+
+    from geometry.smoothing import explicit_flow
+
+    s = add_noise(icosphere(3), 0.3, seed=2)
+    ops = SmoothingOperators(s)
+    # λ_max of −M⁻¹L from the symmetric M^-1/2 (−L) M^-1/2 (same spectrum)
+    d = 1 / np.sqrt(ops.areas)
+    lam_max = sla.eigsh(-(d[:, None] * ops.cotangent.toarray() * d[None, :]), k=1, which="LA")[0][0]
+    limit = 2 / lam_max
+    below = explicit_flow(s, 0.9 * limit, 200, ops=ops)
+    assert below.diverged_at is None and np.linalg.norm(below.mesh.positions, axis=1).max() < 1.2
+    # the closed form of three steps, written out
+    p = s.positions.copy()
+    for _ in range(3):
+        p = p + 0.9 * limit * (ops.cotangent @ p) / ops.areas[:, None]
+    assert np.abs(explicit_flow(s, 0.9 * limit, 3, ops=ops).mesh.positions - p).max() < 1e-12
+    above = explicit_flow(s, 1.5 * limit, 200, ops=ops)
+    k = above.diverged_at
+    assert k is not None and 1 < k < 200
+    # stopped before the bound: the shown iterate is iteration k − 1, finite, and k − 1 volumes
+    q = s.positions.copy()
+    for _ in range(k - 1):
+        q = q + 1.5 * limit * (ops.cotangent @ q) / ops.areas[:, None]
+    assert np.isfinite(above.mesh.positions).all() and np.allclose(above.mesh.positions, q, rtol=1e-9, atol=1e-9)
+    assert len(above.volumes) == k
+    # a large step: forward diverges at once, backward (implicit fairing) stays finite and bounded
+    assert explicit_flow(s, 1.0, 5, ops=ops).diverged_at <= 2
+    assert np.linalg.norm(implicit_fairing(s, 1.0, 5, ops=ops).mesh.positions, axis=1).max() < 1.5
+    # umbrella weights: forward Euler of (I + tL) is stable up to t = 1 (eigenvalues in [−2, 0])
+    assert explicit_flow(s, 1.0, 100, "uniform", ops=ops).diverged_at is None
+    assert explicit_flow(s, 1.5, 100, "uniform", ops=ops).diverged_at is not None
