@@ -88,6 +88,8 @@ CASES = {
     "smooth-taubin": Case("smooth", "taubin", {"smooth": {"iterations": 3}}),
     "smooth-laplacian": Case("smooth", "laplacian", {"smooth": {"iterations": 80}}),
     "smooth-implicit": Case("smooth", "implicit-large-step", {"smooth": {"step": 0.5}}),
+    # the same large step taken explicitly: it diverges (the stats say after how many iterations)
+    "smooth-explicit": Case("smooth", "explicit-large-step", {"smooth": {"method": "implicit"}}),
     "smooth-spectral": Case("smooth", "spectral-50", {"smooth": {"eigenvectors": 8}}),
     "smooth-mean-curvature": Case("smooth", "mean-curvature", {"smooth": {"color": "gaussian-curvature"}}, size=400),
     "smooth-eigenvector": Case("smooth", "eigenvector-6", {"smooth": {"eigenvector": 2}}),
