@@ -31,6 +31,7 @@ from viewer.status import FrameClock
 from viewer.settings import Settings
 from viewer.view2d import View2D
 from viewer.gizmo import NodeGizmo
+from viewer.handles3d import WindowHandles
 from viewer.window_picking import WindowPicking
 
 DOUBLE_CLICK_S = 0.35
@@ -91,6 +92,7 @@ class App:
         self.view = ProgressiveView(self.ctx, self.renderer)
         self.picking = WindowPicking(self)
         self.gizmo = NodeGizmo(self)
+        self.handles3d = WindowHandles(self, PICK_RADIUS)
         self.session = Session(settings, max_samples=self.ctx.max_samples, screenshot_dir=screenshot_dir)
         self.session.status.renderer = f"{self.ctx.info['GL_RENDERER']}, OpenGL {self.ctx.info['GL_VERSION']}"
         self.builder = SceneBuilder(self.ctx)
@@ -330,6 +332,8 @@ class App:
         camera = session.settings.camera
         if self._drag_button == 1 and self._drag_handle is not None and (view := self.view2d()) is not None:
             session.move_handle(self._drag_handle, view.to_plane(x, y))
+        elif self._drag_button == 1 and self._drag_handle is not None:
+            self.handles3d.drag(self._drag_handle, x, y)
         elif self._drag_button == 1 and not flat:
             session.set_camera(orbit.orbit(camera, dx, dy))
         elif self._drag_button in (2, 3) or self._drag_button == 1:
@@ -343,10 +347,10 @@ class App:
         return View2D.of_mesh(self.session.settings.camera, mesh, self.view_viewport(), self._scale())
 
     def _pick_handle(self, x: float, y: float) -> int | None:
-        """The draggable point of a 2D scene under the cursor, if any."""
+        """The draggable point under the cursor, if any: a 2D scene's, or a 3D one's (handles3d)."""
         view = self.view2d()
         if view is None:
-            return None
+            return self.handles3d.pick(x, y)
         handles = SCENES[self.session.settings.scene].handles(self.session.settings.params)
         return view.pick(handles, x, y, PICK_RADIUS * self.panel.ui_scale)
 

@@ -255,6 +255,16 @@ class Scene:
         return params
 
     @staticmethod
+    def handles3d(params) -> np.ndarray:
+        """The points of a 3D scene that can be dragged in the view (an FFD lattice), (K, 3)."""
+        return np.zeros((0, 3))
+
+    @staticmethod
+    def move_handle3d(params, index: int, xyz: tuple[float, float, float]):
+        """`params` with 3D handle `index` moved to `xyz`."""
+        return params
+
+    @staticmethod
     def buttons(params) -> tuple[str, ...]:
         """The scene's own buttons for these parameters (the curve's "insert knot at t"); the
         panel shows them, and a press is press(params, label): an edit of the settings, as
