@@ -56,3 +56,8 @@ def test_play_animates_the_solar_system_and_stops(driven):
     assert after > before + 0.1  # about PLAY_SPEED x 1.5 s, less the slow frames
     stopped, later = r["solar_stopped"]
     assert later == stopped
+
+
+def test_a_scene_s_chart_is_plotted_in_the_panel(driven):
+    _, r = driven
+    assert r["chart_plotted"]

@@ -161,5 +161,14 @@ wait_for_build(app)
 frames(app, 3)
 results["forest_stats_culling"] = app.session.status.stats.get("nodes drawn / culled")
 
+# 7. a scene with a chart (smooth: the volume per iteration) plots it in the panel with ImPlot
+app.session.apply(Action(ActionKind.SCENE, value="smooth"))
+wait_for_build(app)
+click(app, "header:display")  # folded, so the chart's section is on screen (ImPlot skips hidden plots)
+glfw.set_window_size(window._window, 1100, 980)
+frames(app, 8)
+results["chart_plotted"] = "chart" in app.panel.item_rects
+grab(app, OUT, "chart")
+
 (OUT / "results.json").write_text(json.dumps(results, indent=1))
 window.close()

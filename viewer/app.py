@@ -30,6 +30,7 @@ from viewer.session import Session
 from viewer.status import FrameClock
 from viewer.settings import Settings
 from viewer.view2d import View2D
+from viewer.chart_panel import ensure_context as ensure_plot_context
 from viewer.gizmo import NodeGizmo
 from viewer.handles3d import WindowHandles
 from viewer.window_picking import WindowPicking
@@ -81,6 +82,7 @@ class App:
     def __init__(self, window, settings: Settings, screenshot_dir: Path = Path("screenshots")):
         self.window, self.ctx = window, window.ctx
         imgui.create_context()
+        ensure_plot_context()
         imgui.get_io().set_ini_filename("")  # no imgui.ini in the user's folder
         # we show imgui's pointer shapes (_apply_cursor); imgui resizes windows from their edges
         # only for a backend that says so
@@ -191,7 +193,7 @@ class App:
             self._close_popups = False
         if session.panel_visible:
             status.stats = dict(self.mesh.stats) if self.mesh else {}
-            status.tree = self.mesh.tree if self.mesh else None
+            status.tree, status.chart = (self.mesh.tree, self.mesh.chart) if self.mesh else (None, None)
             if self.mesh and self.view.refined:
                 status.stats["view"] = "still image (its MSAA render's time above)"
             status.frame_ms = frame_ms

@@ -19,6 +19,7 @@ from viewer.scenes import SCENES
 from viewer.selection import KINDS
 from viewer.status import Status
 from viewer.settings import CameraParams, DisplayParams, Settings
+from viewer.chart_panel import draw_chart
 from viewer.tree_panel import TreePanel
 from viewer.widgets import list_widget, load_font, preset_params, status_has_mesh, widget, wrapped
 
@@ -159,7 +160,9 @@ class Panel:
                 imgui.text_colored(MUTED, "drag the points in the view")
             actions += self.tree.draw(status.tree, settings.params)
 
-        if imgui.collapsing_header("display", imgui.TreeNodeFlags_.default_open):
+        display_open = imgui.collapsing_header("display", imgui.TreeNodeFlags_.default_open)
+        self._remember("header:display")
+        if display_open:
             hidden = MESH_DISPLAY if SCENES[settings.scene].point_editing else ()
             if not status.quantities:
                 hidden += QUANTITY_DISPLAY
@@ -177,6 +180,7 @@ class Panel:
                 actions += self._inspect(status.inspect)
         if imgui.collapsing_header("camera"):
             actions += self._section("camera", settings.camera, CameraParams)
+        draw_chart(status.chart, self.ui_scale, self._remember)
         if imgui.collapsing_header("stats", imgui.TreeNodeFlags_.default_open):
             fps = 1000.0 / status.frame_ms if status.frame_ms > 0 else 0.0
             imgui.text(f"frame {status.frame_ms:.2f} ms  ({fps:.0f} fps)")

@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 
 @dataclass
@@ -35,6 +36,7 @@ class Status:
     inspect: Inspect = field(default_factory=Inspect)
     quantities: tuple[str, ...] = ()  # what display.quantity can name for the mesh on screen
     colored: bool = False  # the mesh on screen is coloured by a quantity (its scene's own, or display.quantity)
+    chart: Any = None  # the scene's chart (viewer/chart.py), which the panel also plots (ImPlot)
     tree: dict | None = None  # the scene's tree of named parts (the scene graph's nodes), if it has one
 
 
