@@ -1,6 +1,7 @@
 """Mesh simplification against peer libraries, measured in the same run on the same inputs.
 
-Part 1, the 81,920-face icosphere (level 6) to 8,192 faces, median of --repeat runs: tessera's
+Part 1, the 81,920-face icosphere (level 6) to 8,192 faces, median of --repeat rounds in which
+every method runs once (a busy machine slows them all alike; CPU time is printed too): tessera's
 QEM, Melax and vertex clustering against fast-simplification, pyfqmr, libigl's decimate,
 pymeshlab's quadric edge collapse and pymeshlab's clustering (at the same cell size as ours).
 Each result's error is the symmetric Hausdorff distance (tessera's surface_distance, as a
@@ -15,7 +16,7 @@ Part 3, the progressive mesh of a 100,000-face torus: build time, level extracti
 
 Part 4, numba's first-call compile (a fresh cache directory) and a later start (cache hit).
 
-    .venv/bin/python benchmarks/simplify.py [--repeat 5]
+    .venv/bin/python benchmarks/simplify.py [--repeat 5] [--parts 1234]
 Ratios are the point, not the absolute numbers: the CPU is printed with them.
 """
 
@@ -141,6 +142,23 @@ def error(m, out) -> float:
     return surface_distance(m, out, 50_000).hausdorff
 
 
+def interleaved_ms(runs: dict, repeat: int) -> tuple[dict, dict, dict]:
+    """Median wall and CPU (thread) milliseconds of every callable, timed in rounds (each run
+    once per round, after one untimed warm-up each) so that a busy machine slows all of them
+    alike, and each one's last result."""
+    out = {name: fn() for name, fn in runs.items()}
+    wall = {name: [] for name in runs}
+    cpu = {name: [] for name in runs}
+    for _ in range(repeat):
+        for name, fn in runs.items():
+            c, t = time.thread_time(), time.perf_counter()
+            out[name] = fn()
+            wall[name].append((time.perf_counter() - t) * 1e3)
+            cpu[name].append((time.thread_time() - c) * 1e3)
+    med = lambda d: {k: float(np.median(v)) for k, v in d.items()}  # noqa: E731
+    return med(wall), med(cpu), out
+
+
 def part1(repeat: int) -> dict:
     m = icosphere(6)
     # our clustering grid giving about TARGET faces, and pymeshlab's at the same cell size
@@ -153,23 +171,24 @@ def part1(repeat: int) -> dict:
         "tessera clustering, quadric": lambda: simplify(m, "clustering", 0, grid=grid, representative="quadric"),
     }
     runs.update(peers(m, cell))
-    times, rows = {}, []
-    for name, fn in runs.items():
-        out = {}
-
-        def run(fn=fn):
-            out["m"] = fn()
-
-        times[name] = median_ms(run, repeat)
-        r = out["m"]
-        rows.append((name, times[name], r.n_faces, error(m, r), topology_report(r)))
+    times, cpu, results = interleaved_ms(runs, repeat)
     base = times["tessera qem (numba)"]
-    print(f"Part 1: icosphere {m.n_faces:,} faces -> {TARGET:,}, median of {repeat}")
-    print("| method | ms | / tessera qem | faces | Hausdorff / diag | genus | manifold |")
-    print("|---|---|---|---|---|---|---|")
-    for name, t, nf, err, rep in rows:
-        print(f"| {name} | {t:.0f} | {t / base:.2f} | {nf:,} | {err:.5f} | {rep.genus} | {rep.is_manifold} |")
-    # where tessera's QEM time goes: the input checks and arrays (mesh core), the quadrics, the loop
+    print(f"Part 1: icosphere {m.n_faces:,} faces -> {TARGET:,}, median of {repeat} rounds (every method once "
+          "per round)")
+    print("| method | ms | cpu ms | / tessera qem | faces | Hausdorff / diag | RMS / diag | genus | manifold |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for name, t in times.items():
+        r = results[name]
+        d, rep = surface_distance(m, r, 50_000), topology_report(r)
+        print(f"| {name} | {t:.0f} | {cpu[name]:.0f} | {t / base:.2f} | {r.n_faces:,} | {d.hausdorff:.5f} | "
+              f"{d.rms:.6f} | {rep.genus} | {rep.is_manifold} |")
+    ratios = [f"{other}: {base / times[other]:.2f} (cpu {cpu['tessera qem (numba)'] / cpu[other]:.2f})"
+              for other in ("fast-simplification", "pyfqmr", "libigl decimate", "pymeshlab quadric edge collapse")
+              if other in times]
+    print("tessera qem / " + "; ".join(ratios))
+    melax = times["tessera melax (numba)"]
+    print(f"tessera melax / tessera qem: {melax / base:.2f}")
+    # where tessera's QEM time goes: the input checks and arrays, the quadrics, the loop
     from geometry.simplification.qem import run_qem
 
     t_prep = median_ms(lambda: prepare(m, "qem"), repeat)
@@ -181,8 +200,12 @@ def part1(repeat: int) -> dict:
         run_qem(p, TARGET)
         loops.append((time.perf_counter() - t) * 1e3)
     t_run = float(np.median(loops))
-    print(f"tessera qem breakdown: manifold/orientation checks and arrays (mesh core) {t_prep:.0f} ms, "
+    print(f"tessera qem breakdown: manifold/orientation checks and arrays {t_prep:.0f} ms, "
           f"quadrics about {max(t_quad, 0):.0f} ms, quadrics + queue loop {t_run:.0f} ms")
+    peak = _peak_rss_delta("icosphere(6)", "TARGET")
+    in_bytes = m.positions.nbytes + m.faces.nbytes
+    print(f"tessera qem peak memory above the loaded input (fresh process): {peak / in_bytes:.2f}x the input mesh "
+          f"({peak / 2**20:.1f} MiB, input {in_bytes / 2**20:.1f} MiB)")
     return times
 
 
@@ -243,7 +266,7 @@ def part3(repeat: int) -> None:
         full = median_ms(lambda: pm.level_arrays(pm.n_max_faces), repeat)
         print(f"| {method} | {build:.0f} | {np.median(ta) * 1e3:.2f} (full mesh {full:.2f}, worst "
               f"{max(ta) * 1e3:.2f}) | {np.median(tl) * 1e3:.2f} | {_pm_bytes(pm) / in_bytes:.2f} |")
-    peak = _peak_rss_delta()
+    peak = _peak_rss_delta("torus()", "m.n_faces // 10")
     print(f"QEM peak memory above the loaded input (fresh process, {m.n_faces:,} faces): "
           f"{peak / in_bytes:.2f}x the input mesh ({peak / 2**20:.1f} MiB, input {in_bytes / 2**20:.1f} MiB)")
 
@@ -251,24 +274,26 @@ def part3(repeat: int) -> None:
 _PEAK = r"""
 import sys, numpy as np
 sys.path.insert(0, {repo!r}); sys.path.insert(0, {bench!r})
-from simplify import torus
+from simplify import torus, TARGET
 from geometry.simplification import simplify
 from geometry.primitives import icosphere
 simplify(icosphere(2), "qem", 100)  # compiled code loaded before measuring
-m = torus()
+m = {mesh}
 def rss(field):
     for line in open("/proc/self/status"):
         if line.startswith(field):
             return int(line.split()[1]) * 1024
 open("/proc/self/clear_refs", "w").write("5")  # reset the peak to the current size
 before = rss("VmRSS:")
-simplify(m, "qem", m.n_faces // 10)
+simplify(m, "qem", {target})
 print(rss("VmHWM:") - before)
 """
 
 
-def _peak_rss_delta() -> int:
-    code = _PEAK.format(repo=str(REPO), bench=str(Path(__file__).resolve().parent))
+def _peak_rss_delta(mesh: str, target: str) -> int:
+    """Peak resident memory of simplify(mesh, "qem", target) above the process's size with the
+    mesh loaded (both given as code), in a fresh process: the issue's working memory."""
+    code = _PEAK.format(repo=str(REPO), bench=str(Path(__file__).resolve().parent), mesh=mesh, target=target)
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     return int(r.stdout.strip().splitlines()[-1])
 
@@ -302,13 +327,16 @@ def part4() -> None:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--parts", default="1234", help="which parts to run, e.g. 1 or 13")
     args = ap.parse_args()
     import numba
 
     print(f"CPU: {cpu_name()} ({os.cpu_count()} cores); numpy {np.__version__}, numba {numba.__version__}\n")
-    for part in (part1, part2, part3):
-        part(args.repeat)
-    part4()
+    for key, part in (("1", part1), ("2", part2), ("3", part3)):
+        if key in args.parts:
+            part(args.repeat)
+    if "4" in args.parts:
+        part4()
 
 
 if __name__ == "__main__":

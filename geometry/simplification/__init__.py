@@ -37,7 +37,7 @@ def _run(mesh, method, target, options):
 
         out = run_melax(prep, target, **options)
     P, T, t_alive, kept, removed, cost, pos, t, nfaces, death = out
-    rec = CollapseRecord(mesh.n_vertices, len(prep.edges), mesh.n_faces, kept, removed, cost, pos, t, nfaces, death)
+    rec = CollapseRecord(mesh.n_vertices, prep.n_edges, mesh.n_faces, kept, removed, cost, pos, t, nfaces, death)
     return finish(P, T, t_alive, rec, attrs)
 
 

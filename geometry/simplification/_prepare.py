@@ -3,9 +3,11 @@
 Edge collapse with the link condition keeps a manifold mesh manifold, so the collapse methods
 take only what they can keep: an edge-manifold, vertex-manifold, consistently oriented triangle
 mesh without repeated-vertex faces. Anything else raises GeometryError naming the first
-offending element and the repair (orient_consistently for orientation; vertex clustering,
-which accepts any triangle soup, for the rest). Every adjacency fact comes from the mesh core
-(geometry/connectivity/): edge table, vertex -> faces, fans.
+offending element (the edge or vertex the mesh core's edge table and fans would name) and the
+repair (orient_consistently for orientation; vertex clustering, which accepts any triangle
+soup, for the rest). The checks and the vertex -> faces lists come from two compiled passes
+over each vertex's own faces (_rings.py): the mesh core's general polygon-mesh tables cost
+about as much as a whole simplification of the peers.
 """
 
 from __future__ import annotations
@@ -14,25 +16,24 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..connectivity import corner_face, edge_table, same_direction, tri_next, vertex_faces
-from ..connectivity.halfedge import count_fans, fan_labels
 from ..errors import GeometryError
 from ..mesh import TriMesh
-from ..normals import face_normals
+from . import _rings as R
 
 
 @dataclass(eq=False)
 class Prepared:
     positions: np.ndarray  # (V, 3) float64, a private copy the loop may move
-    faces: np.ndarray  # (F, 3) int64, a private copy the loop rewrites
-    vstart: np.ndarray  # (V,) where each vertex's face list starts in refs
-    vcount: np.ndarray  # (V,)
-    refs: np.ndarray  # face lists, with room to grow
+    faces: np.ndarray  # (F, 3) int32, a private copy the loop rewrites
+    vstart: np.ndarray  # (V,) int32, where each vertex's face list starts in refs
+    vcount: np.ndarray  # (V,) int32
+    refs: np.ndarray  # int32 face lists, with room to grow
     boundary_vertex: np.ndarray  # (V,) bool
-    edges: np.ndarray  # (E, 2) unique edges
-    boundary_edges: np.ndarray  # (B, 2) edges of one face
+    n_edges: int
+    boundary_edges: np.ndarray  # (B, 2) int32 edges of one face, in lexicographic order
     boundary_faces: np.ndarray  # (B,) that face
-    normals: np.ndarray  # (F, 3) unit input face normals (no collapse may turn a face past 90° of its own)
+    inputs: tuple  # (positions, faces) of the input, not copied, and its int16 normals (_engine._turns): no
+    # collapse may turn a face past 90° of its input normal
 
 
 def as_trimesh(mesh, method: str) -> TriMesh:
@@ -51,53 +52,47 @@ def check_target(target_faces, n_faces: int) -> int:
     return int(target_faces)
 
 
+def _raise_for(st: np.ndarray, method: str) -> None:
+    # in the mesh core's order: non-manifold edges, then orientation, then pinched vertices
+    if st[R.N_OVER]:
+        raise GeometryError(
+            f"simplify({method!r}) needs a manifold mesh: edge ({st[R.OVER_A]}, {st[R.OVER_B]}) has "
+            f"{st[R.OVER_COUNT]} faces ({st[R.N_OVER]} such edges); method='clustering' accepts any mesh")
+    if st[R.N_WRONG]:
+        raise GeometryError(
+            f"simplify({method!r}) needs consistently oriented faces: the two faces of edge "
+            f"({st[R.WRONG_A]}, {st[R.WRONG_B]}) run it the same way ({st[R.N_WRONG]} such edges); "
+            "geometry.connectivity.orientation.orient_consistently repairs it")
+    if st[R.N_PINCHED]:
+        raise GeometryError(
+            f"simplify({method!r}) needs a manifold mesh: vertex {st[R.PINCHED_V]} joins {st[R.PINCHED_FANS]} "
+            f"separate fans of faces ({st[R.N_PINCHED]} such vertices); method='clustering' accepts any mesh")
+
+
 def prepare(mesh, method: str) -> Prepared:
     """Check that `mesh` is a manifold, oriented triangle mesh and build the loop's arrays."""
     mesh = as_trimesh(mesh, method)
     f, n = mesh.faces, mesh.n_vertices
+    if 4 * len(f) >= 2**31:
+        raise GeometryError(f"simplify({method!r}): {len(f)} faces is more than the int32 face lists hold")
     repeated = (f[:, 0] == f[:, 1]) | (f[:, 1] == f[:, 2]) | (f[:, 0] == f[:, 2])
     if repeated.any():
         i = int(np.flatnonzero(repeated)[0])
         raise GeometryError(f"simplify({method!r}): face {i} = {tuple(f[i].tolist())} repeats a vertex; "
                             "remove degenerate faces first")
-    flat = f.reshape(-1)
-    nxt = tri_next(len(f))
-    table = edge_table(flat, np.full(len(f), 3), n, nxt)
-    over = np.flatnonzero(table.face_count > 2)
-    if over.size:
-        e = table.edges[over[0]]
-        raise GeometryError(
-            f"simplify({method!r}) needs a manifold mesh: edge ({e[0]}, {e[1]}) has "
-            f"{table.face_count[over[0]]} faces ({over.size} such edges); method='clustering' accepts any mesh")
-    wrong = same_direction(table, flat)
-    if wrong.size:
-        e = table.edges[wrong[0]]
-        raise GeometryError(
-            f"simplify({method!r}) needs consistently oriented faces: the two faces of edge "
-            f"({e[0]}, {e[1]}) run it the same way ({wrong.size} such edges); "
-            "geometry.connectivity.orientation.orient_consistently repairs it")
-    fans = count_fans(flat, fan_labels(flat, nxt, table), n)
-    pinched = np.flatnonzero(fans > 1)
-    if pinched.size:
-        raise GeometryError(
-            f"simplify({method!r}) needs a manifold mesh: vertex {pinched[0]} joins {fans[pinched[0]]} "
-            f"separate fans of faces ({pinched.size} such vertices); method='clustering' accepts any mesh")
-    # keep what the loop needs from the edge table and let the rest go before the next
-    # allocations (the table's corner arrays are several times the mesh's size)
-    cf = corner_face(np.full(len(f), 3))
-    one = table.face_count == 1
-    edges, bedges = table.edges, table.edges[one]
-    bfaces = cf[table.order[table.start[one]]]
-    del table, nxt, fans, one
-    rings = vertex_faces(flat, cf, n)
-    del cf
+    faces = f.astype(np.int32)
     # room for the lists collapses append (refs is compacted when it fills up)
-    refs = np.empty(len(rings.indices) + len(rings.indices) // 2 + 64, dtype=np.int64)
-    refs[: len(rings.indices)] = rings.indices
-    bv = np.zeros(n, dtype=bool)
-    bv[bedges.ravel()] = True
-    return Prepared(mesh.positions.copy(), f.copy(), rings.offsets[:-1].copy(), np.diff(rings.offsets),
-                    refs, bv, edges, bedges, bfaces, face_normals(mesh.positions, f))
+    vstart, vcount, refs = R.vertex_rings(faces, n, len(f) // 2 + 64)
+    bv = np.zeros(n, dtype=np.bool_)
+    st = R.vertex_checks(faces, n, vstart, vcount, refs, bv)
+    _raise_for(st, method)
+    nb = int(st[R.N_BOUNDARY])
+    if nb:
+        bedges, bfaces = R.boundary_edges(faces, n, vstart, vcount, refs, nb, int(st[R.MAX_DEGREE]))
+    else:
+        bedges, bfaces = np.zeros((0, 2), np.int32), np.zeros(0, np.int32)
+    return Prepared(mesh.positions.copy(), faces, vstart, vcount, refs, bv, int(st[R.N_EDGES]), bedges, bfaces,
+                    (mesh.positions, f, R.quantized_normals(mesh.positions, f)))
 
 
 def compact(positions: np.ndarray, faces: np.ndarray) -> tuple[TriMesh, np.ndarray]:

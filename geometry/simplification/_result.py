@@ -16,7 +16,7 @@ from ._prepare import compact
 class CollapseRecord:
     """The collapses in the order they were made: step s merged removed[s] into kept[s], which
     moved to position[s]; cost[s] is the method's cost; faces_removed[s] is 2 inside, 1 on a
-    boundary; face_death[f] the step at which input face f vanished (int64 max: never)."""
+    boundary; face_death[f] the step at which input face f vanished (int32 max: never)."""
 
     n_vertices: int
     n_edges: int

@@ -21,11 +21,11 @@ import numpy as np
 from numba import njit
 
 from . import _engine as E
-from ._heap import iheap_remove, iheap_set
+from ._heap import iheap_remove, iheap_set, top
 from ._prepare import Prepared, prepare
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _gather(u, P, T, t_alive, vstart, vcount, refs, fids, fn):
     """The live faces at u into fids[:n] and their unit normals into fn[:n]; returns n."""
     n = 0
@@ -38,7 +38,7 @@ def _gather(u, P, T, t_alive, vstart, vcount, refs, fids, fn):
     return n
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _cost_gathered(u, v, P, T, fids, fn, n):
     # the formula, over u's faces gathered once (normals computed once per vertex, not per target)
     s0, s1 = -1, -1
@@ -65,17 +65,17 @@ def _cost_gathered(u, v, P, T, fids, fn, n):
 @njit(cache=True)
 def melax_cost(u, v, P, T, t_alive, vstart, vcount, refs):
     """cost(u, v) above; inf when u and v share no face."""
-    fids = np.empty(vcount[u], np.int64)
+    fids = np.empty(vcount[u], np.int32)
     fn = np.empty((vcount[u], 3))
     n = _gather(u, P, T, t_alive, vstart, vcount, refs, fids, fn)
     return _cost_gathered(u, v, P, T, fids, fn, n)
 
 
-@njit(cache=True)
-def _best_target(u, P, T, N0, t_alive, vstart, vcount, refs, vbound, markA, markB, counters, min_cos, shared,
-                 nbuf, cbuf, scratch, fids, fn, legal_only):
+@njit(cache=True, _nrt=False, error_model="numpy")
+def _best_target(u, P, T, N0, t_alive, vstart, vcount, refs, vbound, mark, counters, min_cos, shared,
+                 nbuf, cbuf, fids, fn, legal_only):
     """(cost, v) of u's cheapest target (the cheapest legal one when legal_only); v = -1: none."""
-    n = E.neighbours(u, T, t_alive, vstart, vcount, refs, markA, counters, nbuf)
+    n = E.neighbours(u, T, t_alive, vstart, vcount, refs, mark, counters, nbuf)
     nf = _gather(u, P, T, t_alive, vstart, vcount, refs, fids, fn)
     best, target = np.inf, -1
     for i in range(n):
@@ -91,10 +91,66 @@ def _best_target(u, P, T, N0, t_alive, vstart, vcount, refs, vbound, markA, mark
             break
         v = nbuf[k]
         if E.check_collapse(v, u, P[v, 0], P[v, 1], P[v, 2], P, T, N0, t_alive, vstart, vcount, refs, vbound,
-                            markA, markB, counters, min_cos, shared, scratch) > 0:
+                            mark, counters, min_cos, shared, P) > 0:
             return cbuf[k], v
         cbuf[k] = np.inf
     return np.inf, -1
+
+
+@njit(cache=True, _nrt=False, error_model="numpy")
+def _steps(P, T, N0, vstart, vcount, refs, vbound, target, min_cos, t_alive, v_alive, mark, face_death,
+           counters, rec, shared, nbuf, ring, cbuf, fids, fn, target_of, H, hpos, hstate):
+    """The collapses, until done (True) or refs needs room (False; as qem._steps: no reference
+    counting in here, melax_loop makes the room)."""
+    while counters[E.ALIVE_FACES] > target and hstate[0] > 0:
+        if E.needs_room(refs, counters):
+            return False
+        u, c = top(H)
+        v = target_of[u]
+        # the queued target and cost are exact (every change around u re-costs it), but
+        # legality also depends on v's side: test it, and only when the collapse is illegal
+        # look for u's cheapest legal target
+        best = c
+        ns = E.check_collapse(v, u, P[v, 0], P[v, 1], P[v, 2], P, T, N0, t_alive, vstart, vcount, refs, vbound,
+                              mark, counters, min_cos, shared, P)
+        if ns <= 0:
+            best, v = _best_target(u, P, T, N0, t_alive, vstart, vcount, refs, vbound, mark, counters,
+                                   min_cos, shared, nbuf, cbuf, fids, fn, True)
+            if v < 0:
+                iheap_remove(H, hpos, hstate, u)  # until a neighbour's collapse re-costs it
+                continue
+            if best > c:
+                target_of[u] = v
+                iheap_set(H, hpos, hstate, u, best)
+                continue
+            ns = E.check_collapse(v, u, P[v, 0], P[v, 1], P[v, 2], P, T, N0, t_alive, vstart, vcount, refs,
+                                  vbound, mark, counters, min_cos, shared, P)
+        E.record_step(rec, counters[E.STEP], v, u, best, P[v, 0], P[v, 1], P[v, 2], 0.0, ns)
+        nr = E.neighbours(u, T, t_alive, vstart, vcount, refs, mark, counters, ring)
+        E.apply_collapse(v, u, P[v, 0], P[v, 1], P[v, 2], ns, shared, P, T, t_alive, v_alive, vstart, vcount, refs,
+                         vbound, counters, face_death)
+        iheap_remove(H, hpos, hstate, u)
+        # every former neighbour of u (v among them) has new faces around it: re-cost it
+        for i in range(nr):
+            w = ring[i]
+            cw, tw = _best_target(w, P, T, N0, t_alive, vstart, vcount, refs, vbound, mark, counters, min_cos,
+                                  shared, nbuf, cbuf, fids, fn, False)
+            target_of[w] = tw
+            if tw >= 0:
+                iheap_set(H, hpos, hstate, w, cw)
+            else:
+                iheap_remove(H, hpos, hstate, w)
+    return True
+
+
+@njit(cache=True, _nrt=False, error_model="numpy")
+def _queue_all(P, T, N0, t_alive, vstart, vcount, refs, vbound, mark, counters, min_cos, shared, nbuf, cbuf,
+               fids, fn, target_of, H, hpos, hstate):
+    for u in range(len(vstart)):
+        if vcount[u]:
+            c, target_of[u] = _best_target(u, P, T, N0, t_alive, vstart, vcount, refs, vbound, mark, counters,
+                                           min_cos, shared, nbuf, cbuf, fids, fn, False)
+            iheap_set(H, hpos, hstate, u, c)
 
 
 @njit(cache=True)
@@ -103,64 +159,28 @@ def melax_loop(P, T, N0, vstart, vcount, refs, vbound, target, min_cos):
     legal collapse is left. Returns the per-step record (as qem_loop). The queue holds every
     vertex once, keyed by its cost, and is updated in place."""
     nv, nf = len(P), len(T)
-    t_alive, v_alive, _, markA, markB, face_death, counters = E.new_state(nv, nf, vstart, vcount)
+    t_alive, v_alive, mark, face_death, counters = E.new_state(nv, nf, vstart, vcount)
     rec = E.new_record(nv)
-    shared = np.empty(2, np.int64)
-    nbuf = np.empty(nv, np.int64)
-    ring = np.empty(nv, np.int64)
+    shared = np.empty(2, np.int32)
+    nbuf = np.empty(nv, np.int32)
+    ring = np.empty(nv, np.int32)
     cbuf = np.empty(nv, np.float64)
-    scratch = np.empty(nv, np.int64)
-    fids = np.empty(nv, np.int64)
+    fids = np.empty(nv, np.int32)
     fn = np.empty((nv, 3))
-    target_of = np.full(nv, -1, np.int64)
-    hcost, hvert = np.empty(nv), np.empty(nv, np.int64)
-    hpos, hstate = np.full(nv, -1, np.int64), np.zeros(1, np.int64)
-    for u in range(nv):
-        if vcount[u]:
-            c, target_of[u] = _best_target(u, P, T, N0, t_alive, vstart, vcount, refs, vbound, markA, markB,
-                                           counters, min_cos, shared, nbuf, cbuf, scratch, fids, fn, False)
-            iheap_set(hcost, hvert, hpos, hstate, u, c)
-    while counters[E.ALIVE_FACES] > target and hstate[0] > 0:
-        u, c = hvert[0], hcost[0]
-        v = target_of[u]
-        # the queued target and cost are exact (every change around u re-costs it), but
-        # legality also depends on v's side: test it, and only when the collapse is illegal
-        # look for u's cheapest legal target
-        best = c
-        ns = E.check_collapse(v, u, P[v, 0], P[v, 1], P[v, 2], P, T, N0, t_alive, vstart, vcount, refs, vbound,
-                              markA, markB, counters, min_cos, shared, scratch)
-        if ns <= 0:
-            best, v = _best_target(u, P, T, N0, t_alive, vstart, vcount, refs, vbound, markA, markB, counters,
-                                   min_cos, shared, nbuf, cbuf, scratch, fids, fn, True)
-            if v < 0:
-                iheap_remove(hcost, hvert, hpos, hstate, u)  # until a neighbour's collapse re-costs it
-                continue
-            if best > c:
-                target_of[u] = v
-                iheap_set(hcost, hvert, hpos, hstate, u, best)
-                continue
-            ns = E.check_collapse(v, u, P[v, 0], P[v, 1], P[v, 2], P, T, N0, t_alive, vstart, vcount, refs,
-                                  vbound, markA, markB, counters, min_cos, shared, scratch)
-        E.record_step(rec, counters[E.STEP], v, u, best, P[v, 0], P[v, 1], P[v, 2], 0.0, ns)
-        nr = E.neighbours(u, T, t_alive, vstart, vcount, refs, markA, counters, ring)
-        refs = E.apply_collapse(v, u, P[v, 0], P[v, 1], P[v, 2], ns, shared, P, T, t_alive, v_alive, vstart,
-                                vcount, refs, vbound, counters, face_death)
-        iheap_remove(hcost, hvert, hpos, hstate, u)
-        # every former neighbour of u (v among them) has new faces around it: re-cost it
-        for i in range(nr):
-            w = ring[i]
-            cw, target_of[w] = _best_target(w, P, T, N0, t_alive, vstart, vcount, refs, vbound, markA, markB,
-                                            counters, min_cos, shared, nbuf, cbuf, scratch, fids, fn, False)
-            if target_of[w] >= 0:
-                iheap_set(hcost, hvert, hpos, hstate, w, cw)
-            else:
-                iheap_remove(hcost, hvert, hpos, hstate, w)
+    target_of = np.full(nv, -1, np.int32)
+    H = np.empty((nv, 2))
+    hpos, hstate = np.full(nv, -1, np.int32), np.zeros(1, np.int64)
+    _queue_all(P, T, N0, t_alive, vstart, vcount, refs, vbound, mark, counters, min_cos, shared, nbuf, cbuf,
+               fids, fn, target_of, H, hpos, hstate)
+    while not _steps(P, T, N0, vstart, vcount, refs, vbound, target, min_cos, t_alive, v_alive, mark, face_death,
+                     counters, rec, shared, nbuf, ring, cbuf, fids, fn, target_of, H, hpos, hstate):
+        refs = E.make_room(refs, vstart, vcount, v_alive, t_alive, counters)
     return E.loop_result(P, T, t_alive, rec, face_death, counters[E.STEP])
 
 
 def run_melax(prep: Prepared, target: int, *, min_cos: float = 0.0):
     """The Melax loop on prepared arrays; min_cos: the flip threshold (see _engine)."""
-    return melax_loop(prep.positions, prep.faces, prep.normals, prep.vstart, prep.vcount, prep.refs,
+    return melax_loop(prep.positions, prep.faces, prep.inputs, prep.vstart, prep.vcount, prep.refs,
                       prep.boundary_vertex, int(target), float(min_cos))
 
 
@@ -178,4 +198,5 @@ def melax_edge_costs(mesh):
     """((E, 2) edges, (E,) min(cost(u, v), cost(v, u))) of a manifold mesh (for a heatmap)."""
     prep = prepare(mesh, "melax")
     alive = np.ones(len(prep.faces), dtype=np.bool_)
-    return prep.edges, _directed_min(prep.positions, prep.faces, alive, prep.vstart, prep.vcount, prep.refs, prep.edges)
+    edges = mesh.edges()
+    return edges, _directed_min(prep.positions, prep.faces, alive, prep.vstart, prep.vcount, prep.refs, edges)

@@ -101,7 +101,7 @@ class ProgressiveMesh:
         self.parent = np.arange(n, dtype=np.int64)
         self.parent[rank[rec.removed]] = rank[rec.kept]
         self.positions0 = mesh.positions[order]
-        fo = np.argsort(-rec.face_death, kind="stable")  # never-dying faces (int64 max) first
+        fo = np.argsort(-rec.face_death, kind="stable")  # never-dying faces (int32 max) first
         self.faces = rank[mesh.faces[fo]]
         # history of moved positions per buffer slot, in step order
         key = rank[rec.kept]

@@ -24,8 +24,9 @@ import numpy as np
 from numba import njit
 
 from . import _engine as E
-from ._heap import iheap_remove, iheap_set
+from ._heap import iheap_remove, iheap_set, top
 from ._prepare import Prepared
+from ._rings import unit_normals
 
 # |det A| below this fraction of (trace A / 3)^3 means the optimal point is ill-determined
 _ILL_CONDITIONED = 1e-10
@@ -48,7 +49,7 @@ def vertex_quadrics(prep: Prepared, boundary_weight: float) -> np.ndarray:
     if len(prep.boundary_edges) and boundary_weight > 0:
         a, b = prep.boundary_edges[:, 0], prep.boundary_edges[:, 1]
         e = p[b] - p[a]
-        m = np.cross(e, prep.normals[prep.boundary_faces])
+        m = np.cross(e, unit_normals(prep.inputs[0], prep.inputs[1], prep.boundary_faces))
         lm = np.linalg.norm(m, axis=1)
         m /= np.where(lm > 0, lm, 1.0)[:, None]
         qb = plane_quadrics(p[a], m, boundary_weight * np.einsum("ij,ij->i", e, e))
@@ -83,20 +84,20 @@ def _scatter_add(out, idx, q):
                 out[v, j] += q[r, j]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _q_eval(q, x, y, z):
     return (q[0] * x * x + 2 * q[1] * x * y + 2 * q[2] * x * z + 2 * q[3] * x + q[4] * y * y
             + 2 * q[5] * y * z + 2 * q[6] * y + q[7] * z * z + 2 * q[8] * z + q[9])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _sum_q(Q, a, b):
     # a tuple, not an array: no allocation per edge evaluated
     return (Q[a, 0] + Q[b, 0], Q[a, 1] + Q[b, 1], Q[a, 2] + Q[b, 2], Q[a, 3] + Q[b, 3], Q[a, 4] + Q[b, 4],
             Q[a, 5] + Q[b, 5], Q[a, 6] + Q[b, 6], Q[a, 7] + Q[b, 7], Q[a, 8] + Q[b, 8], Q[a, 9] + Q[b, 9])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def edge_cost(Q, P, a, b, pos):
     """Cost of collapsing edge (a, b) and its best point (written to pos)."""
     q = _sum_q(Q, a, b)
@@ -128,23 +129,42 @@ def edge_cost(Q, P, a, b, pos):
     return max(best, 0.0)
 
 
-@njit(cache=True)
-def _best_edge(u, Q, P, T, t_alive, vstart, vcount, refs, mark, counters, nbuf, pos):
-    """(cost, v) of u's cheapest edge."""
-    n = E.neighbours(u, T, t_alive, vstart, vcount, refs, mark, counters, nbuf)
+@njit(cache=True, inline="always")
+def _best_edge(u, Q, P, T, t_alive, vstart, vcount, refs, mark, counters, out, pos):
+    """(number of neighbours, cost, v) of u's cheapest edge, its neighbours written to out as
+    E.neighbours does (same order, dead faces dropped from u's list). Each edge is costed as
+    its far end is found: the far end's quadric (the loop's most frequent cache miss) then
+    loads while the list is still being read."""
+    t = E.new_ticks(counters, mark, 1)
+    mark[u] = t
+    n = 0
     best, target = np.inf, -1
-    for i in range(n):
-        c = edge_cost(Q, P, u, nbuf[i], pos)
-        if c < best:
-            best, target = c, nbuf[i]
-    return best, target
+    s = vstart[u]
+    live = s
+    for j in range(s, s + vcount[u]):
+        f = refs[j]
+        if not t_alive[f]:
+            continue
+        refs[live] = f
+        live += 1
+        for c in range(3):
+            w = T[f, c]
+            if mark[w] != t:
+                mark[w] = t
+                out[n] = w
+                n += 1
+                cw = edge_cost(Q, P, u, w, pos)
+                if cw < best:
+                    best, target = cw, w
+    vcount[u] = live - s
+    return n, best, target
 
 
-@njit(cache=True)
-def _best_legal(u, Q, P, T, N0, t_alive, vstart, vcount, refs, vbound, markA, markB, counters, min_cos, shared,
-                nbuf, cbuf, scratch, pos):
+@njit(cache=True, _nrt=False, error_model="numpy")
+def _best_legal(u, Q, P, T, N0, t_alive, vstart, vcount, refs, vbound, mark, counters, min_cos, shared,
+                nbuf, cbuf, pos):
     """(cost, v) of u's cheapest edge whose collapse is legal; v = -1 when none is."""
-    n = E.neighbours(u, T, t_alive, vstart, vcount, refs, markA, counters, nbuf)
+    n = E.neighbours(u, T, t_alive, vstart, vcount, refs, mark, counters, nbuf)
     for i in range(n):
         cbuf[i] = edge_cost(Q, P, u, nbuf[i], pos)
     for _ in range(n):
@@ -154,14 +174,108 @@ def _best_legal(u, Q, P, T, N0, t_alive, vstart, vcount, refs, vbound, markA, ma
         v = nbuf[k]
         edge_cost(Q, P, u, v, pos)
         if E.check_collapse(u, v, pos[0], pos[1], pos[2], P, T, N0, t_alive, vstart, vcount, refs, vbound,
-                            markA, markB, counters, min_cos, shared, scratch) > 0:
+                            mark, counters, min_cos, shared, Q) > 0:
             return cbuf[k], v
         cbuf[k] = np.inf
     return np.inf, -1
 
 
+@njit(cache=True, _nrt=False, error_model="numpy")
+def _initial_costs(Q, P, T, t_alive, vstart, vcount, refs, mark, counters, nbuf, best, target_of, pos):
+    """Every edge costed once, kept by both ends if cheapest. Edges in lexicographic order
+    (each vertex's larger neighbours sorted): among equal costs a vertex keeps its
+    lowest-numbered neighbour, as the loop always has."""
+    for a in range(len(vstart)):
+        n = E.neighbours(a, T, t_alive, vstart, vcount, refs, mark, counters, nbuf)
+        m = 0
+        for i in range(n):  # the neighbours above a, in ascending order (insertion: few)
+            w = nbuf[i]
+            if w > a:
+                j = m
+                while j > 0 and nbuf[j - 1] > w:
+                    nbuf[j] = nbuf[j - 1]
+                    j -= 1
+                nbuf[j] = w
+                m += 1
+        for i in range(m):
+            b = nbuf[i]
+            c = edge_cost(Q, P, a, b, pos)
+            if c < best[a]:
+                best[a], target_of[a] = c, b
+            if c < best[b]:
+                best[b], target_of[b] = c, a
+
+
+@njit(cache=True, _nrt=False, error_model="numpy")
+def _queue_all(best, target_of, H, hpos, hstate):
+    for v in range(len(best)):
+        if target_of[v] >= 0:
+            iheap_set(H, hpos, hstate, v, best[v])
+
+
+@njit(cache=True, _nrt=False, error_model="numpy")
+def _steps(P, T, N0, Q, vstart, vcount, refs, vbound, target, max_cost, min_cos, t_alive, v_alive, mark,
+           face_death, counters, rec, recost, target_of, pos, shared, ring, nbuf, cbuf, H, hpos,
+           hstate):
+    """The collapses, until done (True) or refs needs room (False: qem_loop makes it, outside
+    this function, and calls again). Compiled without reference counting (_nrt=False): it
+    allocates nothing, and the increfs and decrefs of the arrays its inlined helpers pass
+    around took about 40 % of the loop's time."""
+    while counters[E.ALIVE_FACES] > target and hstate[0] > 0:
+        if E.needs_room(refs, counters):
+            return False
+        a, c = top(H)
+        b = target_of[a]
+        if c > max_cost:
+            break
+        edge_cost(Q, P, a, b, pos)
+        ns = E.check_collapse(a, b, pos[0], pos[1], pos[2], P, T, N0, t_alive, vstart, vcount, refs, vbound,
+                              mark, counters, min_cos, shared, Q)
+        if ns <= 0:
+            c2, b2 = _best_legal(a, Q, P, T, N0, t_alive, vstart, vcount, refs, vbound, mark, counters,
+                                 min_cos, shared, nbuf, cbuf, pos)
+            recost[a] = True
+            target_of[a] = b2
+            if b2 < 0:
+                iheap_remove(H, hpos, hstate, a)  # until a neighbour's collapse re-costs it
+                continue
+            if c2 > c:
+                iheap_set(H, hpos, hstate, a, c2)
+                continue
+            b = b2
+            edge_cost(Q, P, a, b, pos)
+            ns = E.check_collapse(a, b, pos[0], pos[1], pos[2], P, T, N0, t_alive, vstart, vcount, refs, vbound,
+                                  mark, counters, min_cos, shared, Q)
+        dx, dy, dz = P[b, 0] - P[a, 0], P[b, 1] - P[a, 1], P[b, 2] - P[a, 2]
+        dd = dx * dx + dy * dy + dz * dz
+        t = ((pos[0] - P[a, 0]) * dx + (pos[1] - P[a, 1]) * dy + (pos[2] - P[a, 2]) * dz) / dd if dd > 0 else 0.0
+        E.record_step(rec, counters[E.STEP], a, b, c, pos[0], pos[1], pos[2], min(max(t, 0.0), 1.0), ns)
+        for j in range(10):
+            Q[a, j] += Q[b, j]
+        E.apply_collapse(a, b, pos[0], pos[1], pos[2], ns, shared, P, T, t_alive, v_alive, vstart, vcount, refs,
+                         vbound, counters, face_death)
+        iheap_remove(H, hpos, hstate, b)
+        # a's cheapest edge now (the re-costs below change no quadric or position), its ring
+        nr, ca, ta = _best_edge(a, Q, P, T, t_alive, vstart, vcount, refs, mark, counters, ring, pos)
+        ring[nr] = a
+        for i in range(nr + 1):
+            w = ring[i]
+            if w == a or target_of[w] == a or target_of[w] == b or recost[w]:
+                recost[w] = False
+                if w == a:
+                    cw, tw = ca, ta
+                else:
+                    _, cw, tw = _best_edge(w, Q, P, T, t_alive, vstart, vcount, refs, mark, counters, nbuf, pos)
+                target_of[w] = tw
+                if tw >= 0:
+                    iheap_set(H, hpos, hstate, w, cw)
+                else:
+                    iheap_remove(H, hpos, hstate, w)
+    return True
+
+
 @njit(cache=True)
-def qem_loop(P, T, N0, Q, vstart, vcount, refs, vbound, edges, target, max_cost, min_cos):
+def qem_loop(P, T, N0, Q, vstart, vcount, refs, vbound, target, max_cost, min_cos):
     """Collapse cheapest-first until at most `target` faces remain, the cheapest legal
     collapse costs more than max_cost, or none is legal. Returns the per-step record.
 
@@ -173,74 +287,25 @@ def qem_loop(P, T, N0, Q, vstart, vcount, refs, vbound, edges, target, max_cost,
     or b, and only those neighbours are re-costed (plus those whose cheapest was illegal,
     whose surroundings just changed)."""
     nv, nf = len(P), len(T)
-    t_alive, v_alive, ver, markA, markB, face_death, counters = E.new_state(nv, nf, vstart, vcount)
+    t_alive, v_alive, mark, face_death, counters = E.new_state(nv, nf, vstart, vcount)
     rec = E.new_record(nv)
     # recost[w]: w's queued edge is not its cheapest (that one was illegal) or it has none
     recost = np.zeros(nv, np.bool_)
-    target_of = np.full(nv, -1, np.int64)
+    target_of = np.full(nv, -1, np.int32)
     best = np.full(nv, np.inf)
     pos = np.empty(3)
-    shared = np.empty(2, np.int64)
-    ring = np.empty(nv, np.int64)
-    nbuf = np.empty(nv, np.int64)
-    scratch = np.empty(nv, np.int64)
+    shared = np.empty(2, np.int32)
+    ring = np.empty(nv + 1, np.int32)
+    nbuf = np.empty(nv, np.int32)
     cbuf = np.empty(nv, np.float64)
-    for e in range(len(edges)):  # every edge costed once, kept by both ends if cheapest
-        a, b = edges[e, 0], edges[e, 1]
-        c = edge_cost(Q, P, a, b, pos)
-        if c < best[a]:
-            best[a], target_of[a] = c, b
-        if c < best[b]:
-            best[b], target_of[b] = c, a
-    hcost, hvert = np.empty(nv), np.empty(nv, np.int64)
-    hpos, hstate = np.full(nv, -1, np.int64), np.zeros(1, np.int64)
-    for v in range(nv):
-        if target_of[v] >= 0:
-            iheap_set(hcost, hvert, hpos, hstate, v, best[v])
-    while counters[E.ALIVE_FACES] > target and hstate[0] > 0:
-        a, c = hvert[0], hcost[0]
-        b = target_of[a]
-        if c > max_cost:
-            break
-        edge_cost(Q, P, a, b, pos)
-        ns = E.check_collapse(a, b, pos[0], pos[1], pos[2], P, T, N0, t_alive, vstart, vcount, refs, vbound,
-                              markA, markB, counters, min_cos, shared, scratch)
-        if ns <= 0:
-            c2, b2 = _best_legal(a, Q, P, T, N0, t_alive, vstart, vcount, refs, vbound, markA, markB, counters,
-                                 min_cos, shared, nbuf, cbuf, scratch, pos)
-            recost[a] = True
-            target_of[a] = b2
-            if b2 < 0:
-                iheap_remove(hcost, hvert, hpos, hstate, a)  # until a neighbour's collapse re-costs it
-                continue
-            if c2 > c:
-                iheap_set(hcost, hvert, hpos, hstate, a, c2)
-                continue
-            b = b2
-            edge_cost(Q, P, a, b, pos)
-            ns = E.check_collapse(a, b, pos[0], pos[1], pos[2], P, T, N0, t_alive, vstart, vcount, refs, vbound,
-                                  markA, markB, counters, min_cos, shared, scratch)
-        dx, dy, dz = P[b, 0] - P[a, 0], P[b, 1] - P[a, 1], P[b, 2] - P[a, 2]
-        dd = dx * dx + dy * dy + dz * dz
-        t = ((pos[0] - P[a, 0]) * dx + (pos[1] - P[a, 1]) * dy + (pos[2] - P[a, 2]) * dz) / dd if dd > 0 else 0.0
-        E.record_step(rec, counters[E.STEP], a, b, c, pos[0], pos[1], pos[2], min(max(t, 0.0), 1.0), ns)
-        for j in range(10):
-            Q[a, j] += Q[b, j]
-        refs = E.apply_collapse(a, b, pos[0], pos[1], pos[2], ns, shared, P, T, t_alive, v_alive, vstart,
-                                vcount, refs, vbound, counters, face_death)
-        iheap_remove(hcost, hvert, hpos, hstate, b)
-        nr = E.neighbours(a, T, t_alive, vstart, vcount, refs, markA, counters, ring)
-        ring[nr] = a
-        for i in range(nr + 1):
-            w = ring[i]
-            if w == a or target_of[w] == a or target_of[w] == b or recost[w]:
-                recost[w] = False
-                cw, tw = _best_edge(w, Q, P, T, t_alive, vstart, vcount, refs, markB, counters, nbuf, pos)
-                target_of[w] = tw
-                if tw >= 0:
-                    iheap_set(hcost, hvert, hpos, hstate, w, cw)
-                else:
-                    iheap_remove(hcost, hvert, hpos, hstate, w)
+    _initial_costs(Q, P, T, t_alive, vstart, vcount, refs, mark, counters, nbuf, best, target_of, pos)
+    H = np.empty((nv, 2))
+    hpos, hstate = np.full(nv, -1, np.int32), np.zeros(1, np.int64)
+    _queue_all(best, target_of, H, hpos, hstate)
+    while not _steps(P, T, N0, Q, vstart, vcount, refs, vbound, target, max_cost, min_cos, t_alive, v_alive,
+                     mark, face_death, counters, rec, recost, target_of, pos, shared, ring, nbuf, cbuf, H,
+                     hpos, hstate):
+        refs = E.make_room(refs, vstart, vcount, v_alive, t_alive, counters)
     return E.loop_result(P, T, t_alive, rec, face_death, counters[E.STEP])
 
 
@@ -249,8 +314,8 @@ def run_qem(prep: Prepared, target: int, *, boundary_weight: float = 100.0, min_
     """The qem loop on prepared arrays; options: boundary penalty weight, the flip threshold
     (cosine between a face's normal before and after), the largest quadric cost accepted."""
     q = vertex_quadrics(prep, float(boundary_weight))
-    return qem_loop(prep.positions, prep.faces, prep.normals, q, prep.vstart, prep.vcount, prep.refs,
-                    prep.boundary_vertex, prep.edges, int(target), float(max_error), float(min_cos))
+    return qem_loop(prep.positions, prep.faces, prep.inputs, q, prep.vstart, prep.vcount, prep.refs,
+                    prep.boundary_vertex, int(target), float(max_error), float(min_cos))
 
 
 @njit(cache=True)
