@@ -101,6 +101,7 @@ CASES = {
     "patch-bspline": Case("patch", "bspline", {"patch": {"kind": "bezier"}}),
     "patch-twist": Case("patch", "twist", {"patch": {"twist": False}}),
     "subdivision-doo-sabin": Case("subdivision", "cube-doo-sabin", {"subdivision": {"level": 1}}),
+    "simplify-edge-costs": Case("simplify", "bunny-edge-costs", {"simplify": {"method": "melax"}}, size=400),
     # surfaces of revolution and sweeps; Frenet and rotation-minimizing frames on the S-curve
     "revolve-vase": Case("revolve", "vase", {"revolve": {"segments": 12}}),
     "revolve-torus": Case("revolve", "torus", {"revolve": {"angle": 270.0}}),

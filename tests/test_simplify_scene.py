@@ -163,3 +163,20 @@ def test_the_file_s_normals_are_carried_through_the_collapses():
     shuffled = np.roll(carried, 7, axis=0)
     assert np.degrees(np.arccos(np.clip((own * shuffled).sum(axis=1), -1, 1))).mean() > 30
     assert np.allclose(np.linalg.norm(full, axis=1), 1)
+
+
+def test_the_edge_cost_heatmap_bins_every_edge_cheapest_first():
+    import dataclasses
+
+    from viewer.scenes.simplify import HEAT_BINS, SimplifyParams, SimplifyScene
+
+    p = dataclasses.replace(SimplifyParams(), edge_costs=True, keep=0.3, next_collapse=False, error=False)
+    g = SimplifyScene().build(p)
+    heat = [line for line in g.lines if line.mode == "lines" and line.width == 1.6]
+    assert 2 <= len(heat) <= HEAT_BINS
+    n_edges = sum(len(line.positions) // 2 for line in heat)
+    mesh = g.source.get_mesh()
+    assert n_edges == len(mesh.edges())  # every edge of the level, once
+    assert heat[0].label.startswith("cheapest") and heat[-1].label.startswith("dearest")
+    off = SimplifyScene().build(dataclasses.replace(p, edge_costs=False))
+    assert not [line for line in off.lines if line.width == 1.6]

@@ -25,6 +25,7 @@ from geometry.errors import GeometryError
 from geometry.obj import read_obj
 from geometry.simplification import ProgressiveMesh, decimate, simplify, topology_report
 from geometry.surface_distance import surface_distance
+from viewer.colormap import sample
 from viewer.params import param
 from viewer.scenes.base import Draw, Lines, Scene, SceneGeometry, Source, report_progress
 from viewer.scenes.shading import triangle_list_geometry
@@ -54,6 +55,10 @@ class SimplifyParams:
                          help="A geomorph (Hoppe 1996): the level's vertices this far from where the level with half "
                               "its faces puts them (0) to their own places (1); slide it for a smooth transition",
                          visible_when={"method": COLLAPSE})
+    edge_costs: bool = param(False, label="edge cost heatmap",
+                             help="QEM / Melax: every edge of the level coloured by the cost of collapsing it "
+                                  "(the colormap's ends: the cheapest and the dearest tenth)",
+                             visible_when={"method": ("qem", "melax")})
     next_collapse: bool = param(True, label="next collapse", help="Mark the edge the next collapse removes, with its cost",
                                 visible_when={"method": COLLAPSE})
     grid: int = param(24, min=1, max=512, step=1, help="Clustering: cells along the longest side of the bounding box",
@@ -168,6 +173,37 @@ def collapse_costs(pm: ProgressiveMesh, target: int, n_vertices: int) -> list[Qu
     return [Quantity("collapse cost", "vertex", at_vertex, "sequential", pm.method)]
 
 
+HEAT_MAP = "viridis"
+HEAT_BINS = 8  # colours of the edge heatmap (an overlay has one colour: one overlay per bin)
+
+
+def edge_cost_lines(pm: ProgressiveMesh, target: int, positions: np.ndarray) -> list[Lines]:
+    """The level's edges coloured by their collapse cost (ProgressiveMesh.edge_costs), in
+    HEAT_BINS quantile bins of the sequential colormap, cheapest first; the legend names the
+    ends' cost ranges."""
+    edges, cost = pm.edge_costs(target)
+    ok = np.isfinite(cost)
+    edges, cost = edges[ok], cost[ok]
+    if not len(cost):
+        return []
+    cuts = np.quantile(cost, np.linspace(0, 1, HEAT_BINS + 1))
+    bins = np.clip(np.searchsorted(cuts[1:-1], cost, side="right"), 0, HEAT_BINS - 1)
+    colors = sample(HEAT_MAP, (np.arange(HEAT_BINS) + 0.5) / HEAT_BINS)
+    out = []
+    for b in range(HEAT_BINS):
+        rows = edges[bins == b]
+        if not len(rows):
+            continue
+        label = ""
+        if b == 0:
+            label = f"cheapest (≤ {cuts[1]:.2g})"
+        elif b == HEAT_BINS - 1:
+            label = f"dearest (≥ {cuts[-2]:.2g})"
+        out.append(Lines(positions[rows].reshape(-1, 3), "lines", tuple(float(c) for c in colors[b]), 1.6,
+                         label=label, show_hidden=False))
+    return out
+
+
 def _add_beside(geometry: SceneGeometry, original: TriMesh) -> None:
     """The original drawn to the left of the result (as the default camera sees it), shaded the
     same way: "before" and "after" side by side. Its triangles are not the Source's, so picking,
@@ -195,6 +231,8 @@ class SimplifyScene(Scene):
         "bunny-qem-10": {},
         "bunny-melax-10": {"simplify": {"method": "melax"}},
         "bunny-clustering": {"simplify": {"method": "clustering", "grid": 24}},
+        # where the next collapses are: cheap on flat parts, dear at the ears and creases
+        "bunny-edge-costs": {"simplify": {"keep": 0.3, "edge_costs": True, "next_collapse": False}},
         "grid-offset": {"simplify": {"method": "clustering", "grid": 24, "offset": 0.5}},
         # a manifold, genus-1 input comes out with edges of three or more faces
         "bob-non-manifold": {"simplify": {"mesh": "bob", "method": "clustering", "grid": 8}},
@@ -251,6 +289,8 @@ class SimplifyScene(Scene):
             info["collapses"] = f"{s:,} of {pm.n_steps:,} (level {target:,} faces; M0 has {pm.n_min_faces:,})"
             info["each interior collapse"] = "-1 V, -3 E, -2 F: χ unchanged"
             info["χ before → after"] = f"{int(counts['chi'][0])} → {int(counts['chi'][s])}"
+            if p.edge_costs:
+                lines += edge_cost_lines(pm, target, result.positions)
             nxt = pm.next_collapse(target) if p.next_collapse else None
             if nxt is not None:
                 seg = result.positions[[nxt.removed, nxt.kept]] if max(nxt.removed, nxt.kept) < result.n_vertices else None
