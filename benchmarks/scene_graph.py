@@ -11,8 +11,8 @@ Also the full 10,000-tree forest (30,102 nodes).
 Part 2, one CPU pick in a 25,000-tree forest (1,000,000 triangles): rays through random pixels
 of a 1280x720 view over the forest, median per pick; against a flat pick (the same vectorized
 Möller–Trumbore over all 1M world-space triangles, no hierarchy), to show what the hierarchy saves.
-trimesh's ray picking needs rtree or embree (neither installed here); pyrender is skipped
-(`pip install pyrender` has no wheel offline, and its node poses need a GL context to matter).
+trimesh's ray picking needs rtree or embree (neither installed here). Part 1b: pyrender's node
+poses (Scene.set_pose, get_pose) on the same tree, when pyrender is installed (the bench extras).
 
 Part 3, frame times of the 10,000-tree forest seen from among the trees: culling on and off,
 instanced and as one world-space mesh (offscreen, the window's renderer).
@@ -120,6 +120,40 @@ def part1(repeat: int) -> None:
     for n, _, err in rows:
         if err is not None:
             print(f"(trimesh and tessera world matrices agree to {err:.1e} on {n:,} nodes)")
+
+
+def part1_pyrender(repeat: int) -> None:
+    """pyrender's node transforms on the same 10,037-node tree: after an edit of the forest node
+    (set_pose), every node's world pose by Scene.get_pose (its networkx path walk), against ours."""
+    import os
+
+    os.environ.setdefault("PYOPENGL_PLATFORM", "egl")  # pyrender imports PyOpenGL; no window is opened
+    try:
+        import pyrender
+    except Exception as exc:  # not installed, or no GL platform to import against
+        print(f"\n(pyrender: skipped, {type(exc).__name__}: {exc})")
+        return
+    g = example("forest", trees=3333)
+    scene = pyrender.Scene()
+    nodes = [pyrender.Node(name=g.path(0), matrix=g.local_matrix(0))]
+    scene.add_node(nodes[0])
+    for i in range(1, g.n_nodes):
+        nodes.append(pyrender.Node(name=g.path(i), matrix=g.local_matrix(i)))
+        scene.add_node(nodes[i], parent_node=nodes[g.parent(i)])
+    angles = np.random.default_rng(1).uniform(0, 360, repeat + 1)
+    ours, theirs = [], []
+    for k in range(max(repeat // 10, 3)):  # pyrender's walk takes about a second: fewer rounds
+        m = Transform.from_axis_angle((0, 0, 1), angles[k]).to_matrix()
+        ours.append(_ms(lambda: (g.set_local(1, Transform.from_matrix(m)), g.world_all())))
+        theirs.append(_ms(lambda: (scene.set_pose(nodes[1], m), [scene.get_pose(n) for n in nodes])))
+    w = g.world_all()
+    err = max(float(np.abs(scene.get_pose(nodes[i]) - w[i]).max()) for i in range(0, g.n_nodes, 97))
+    print(f"\nPart 1b: the same after a root edit against pyrender {pyrender.__version__} (Scene.set_pose, get_pose "
+          f"of every node), median of {len(ours)}")
+    print("| nodes | tessera ms | pyrender ms | tessera / pyrender |")
+    print("|---|---|---|---|")
+    print(f"| {g.n_nodes:,} | {np.median(ours):.2f} | {np.median(theirs):.0f} | {np.median(ours) / np.median(theirs):.4f} |")
+    print(f"(pyrender and tessera world matrices agree to {err:.1e} on every 97th node)")
 
 
 def flat_triangles(g):
@@ -236,6 +270,7 @@ def main() -> None:
     args = ap.parse_args()
     print(f"CPU: {cpu_name()}\n")
     part1(args.repeat)
+    part1_pyrender(args.repeat)
     part2(args.repeat)
     part3(args.repeat)
 
