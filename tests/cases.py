@@ -111,6 +111,19 @@ CASES = {
     "sweep-inflection-frenet": Case("sweep", "inflection-frenet", {"sweep": {"frames": "rmf"}}, size=400),
     "sweep-inflection-rmf": Case("sweep", "inflection-rmf", {"sweep": {"frames": "frenet"}}, size=400),
     "sweep-extrude-twist": Case("sweep", "extrude-twist", {"sweep": {"twist": 0.0}}),
+    # implicit surfaces: sphere tracing and marching of each preset, a level-set slice
+    "implicit-csg-classic": Case("implicit", "csg-classic", {"implicit": {"example": "rounded"}}),
+    "implicit-csg-mesh": Case("implicit", "csg-classic-mesh", {"implicit": {"resolution": 16}}),
+    "implicit-csg-slice": Case("implicit", "csg-slice", {"implicit": {"slice_offset": 0.6}}, size=400),
+    "implicit-blend": Case("implicit", "blend", {"implicit": {"blend": 0.0}}),
+    "implicit-blend-mesh": Case("implicit", "blend-mesh", {"implicit": {"blend": 0.0}}),
+    "implicit-torus-mesh": Case("implicit", "torus-mesh", {"implicit": {"example": "blend"}}),
+    "implicit-quartic": Case("implicit", "quartic", {"implicit": {"example": "torus"}}),
+    # point sampling: uniform clumps, Poisson-disk and farthest-point spread
+    "sampling-uniform": Case("sampling", "uniform", {"sampling": {"seed": 1}}),
+    "sampling-poisson": Case("sampling", "poisson", {"sampling": {"count": 500}}),
+    "sampling-farthest": Case("sampling", "farthest", {"sampling": {"method": "uniform"}}),
+    "sampling-farthest-order": Case("sampling", "farthest-order", {"sampling": {"color": "density"}}, size=400),
     # scene graphs: each example, the bounds overlay by depth, a selected node, an edited joint
     "scenegraph-table": Case("scenegraph", "table", {"scenegraph": {"lamp_arm": 30.0}}),
     "scenegraph-bounds": Case("scenegraph", "table-bounds", {"scenegraph": {"bounds": "spheres"}}, size=400),

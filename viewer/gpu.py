@@ -82,7 +82,7 @@ class GpuMesh:
         self.source, self.draws = geometry.source, draws  # for picking (viewer/selection.py)
         self.chart, self.table = geometry.chart, geometry.table
         self.color_by = geometry.color_by
-        self.cull, self.tree = geometry.cull, geometry.tree
+        self.cull, self.tree, self.raymarch = geometry.cull, geometry.tree, geometry.raymarch
         self._runs: list[DrawRange] | None = None  # this frame's culled ranges (set_view), None: all
         self._elements = None
         self._quantities: dict = {}

@@ -33,6 +33,7 @@ class Renderer:
         self._background_vao = ctx.vertex_array(self.program("background.glsl"), [])
         self._legends: dict[tuple, moderngl.Texture] = {}
         self._legend_vao: moderngl.VertexArray | None = None
+        self._raymarch_vaos: dict[int, moderngl.VertexArray] = {}
 
     def program(self, name: str, stages=None, **defines) -> moderngl.Program:
         key = (name, stages, tuple(sorted(defines.items())))
@@ -99,6 +100,9 @@ class Renderer:
             _set(prog, u_level=float(mesh.patches.level), **surface)
             mesh.draw_patches(prog, (mesh.patches.level + 1) ** 2)
 
+        if mesh.raymarch is not None:
+            self._draw_raymarch(mesh.raymarch, view, proj, display)
+
         if display.normal_vectors and mesh.ranges and mesh.instanced is None:
             lines = self.program("normals.glsl")
             _set(lines, u_view=view, u_proj=proj, u_flat=mesh.flat, u_line_color=NORMAL_COLOR,
@@ -124,6 +128,27 @@ class Renderer:
         if mesh.chart is not None:
             self._draw_legend((mesh.chart, chart_size(viewport[2])), lambda key: chart_image(*key), viewport,
                               "bottom-right")
+
+    def _draw_raymarch(self, march, view, proj, display: DisplayParams) -> None:
+        """Sphere-trace the scene's implicit surface over the whole view (shaders/raymarch.glsl
+        with the scene's `sdf` appended; one program per surface, compiled once)."""
+        key = ("raymarch", hash(march.sdf))
+        prog = self._programs.get(key)
+        if prog is None:
+            sources = program_sources("raymarch.glsl")
+            sources["fragment_shader"] += "\n" + march.sdf
+            prog = self._programs[key] = self.ctx.program(**sources)
+            if len(self._programs) > 64:  # edited trees each compile one; keep the rest
+                for k in [k for k in self._programs if k[0] == "raymarch" and k != key][:16]:
+                    self._programs.pop(k).release()
+        inv = np.linalg.inv(view.astype(np.float64) @ proj.astype(np.float64))
+        _set(prog, u_view=view, u_proj=proj, u_inv_view_proj=inv, u_box_lo=tuple(map(float, march.lo)),
+             u_box_hi=tuple(map(float, march.hi)), u_color=display.color, u_steps=int(march.steps),
+             u_epsilon=float(march.epsilon), u_step=float(march.step))
+        vao = self._raymarch_vaos.get(prog.glo)
+        if vao is None:
+            vao = self._raymarch_vaos[prog.glo] = self.ctx.vertex_array(prog, [])
+        vao.render(moderngl.TRIANGLES, vertices=3)
 
     def _draw_legend(self, key, make, viewport, corner: str = "left") -> None:
         """A legend image (viewer/legend.py: make(key)), blended over a top corner of the view."""

@@ -5,9 +5,11 @@ from __future__ import annotations
 from viewer.errors import SettingsError
 from viewer.scenes.base import Draw, Scene, SceneGeometry
 from viewer.scenes.curve import CurveScene
+from viewer.scenes.implicit import ImplicitScene
 from viewer.scenes.patches import PatchScene, TeapotScene
 from viewer.scenes.resample import ResampleScene
 from viewer.scenes.revolve import RevolveScene
+from viewer.scenes.sampling import SamplingScene
 from viewer.scenes.scenegraph import SceneGraphScene
 from viewer.scenes.shapes import ShapesScene
 from viewer.scenes.simplify import SimplifyScene
@@ -20,7 +22,7 @@ from viewer.scenes.terrain import TerrainScene
 SCENES: dict[str, type[Scene]] = {
     cls.name: cls for cls in (ShapesScene, SphereScene, CurveScene, TeapotScene, PatchScene, SubdivisionScene, TerrainScene,
                               SimplifyScene, ResampleScene, SmoothScene, SceneGraphScene, RevolveScene,
-                              SweepScene)
+                              SweepScene, ImplicitScene, SamplingScene)
 }
 
 

@@ -108,6 +108,19 @@ class Source:
 
 
 @dataclass
+class Raymarch:
+    """An implicit surface f(p) = 0 that the fragment shader sphere-traces (shaders/raymarch.glsl)
+    inside the box [lo, hi]: `sdf` is GLSL source defining `float sdf(vec3 p)`."""
+
+    sdf: str
+    lo: np.ndarray
+    hi: np.ndarray
+    steps: int = 160  # march steps per pixel at most
+    epsilon: float = 2e-4  # a hit: f below this fraction of the box's diagonal
+    step: float = 1.0  # each step this fraction of f: below 1 where f is not a distance (it may overshoot)
+
+
+@dataclass
 class Instances:
     """Instanced drawing (the scene graph's shared meshes): draw k of the scene's draws once per
     node, placed by the node's world matrix and coloured by its colour. The faces of draw k's
@@ -150,6 +163,7 @@ class SceneGeometry:
     cull: Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, dict]] | None = None
     tree: dict | None = None  # the scene's named parts the panel lists as a tree (viewer/tree_panel.py)
     instances: Instances | None = None  # draws drawn once per instance (positions in each mesh's own space)
+    raymarch: Raymarch | None = None  # an implicit surface sphere-traced per pixel
 
     @property
     def n_triangles(self) -> int:

@@ -9,18 +9,22 @@ from __future__ import annotations
 
 import numpy as np
 
-from .errors import GeometryError
-from .mesh import TriMesh
-from .normals import face_areas
+from ..errors import GeometryError
+from ..mesh import TriMesh
+from ..normals import face_areas
+
+
+def _check_mesh(mesh, who: str) -> np.ndarray:
+    if not isinstance(mesh, TriMesh):
+        raise GeometryError(f"{who} takes a TriMesh, got {type(mesh).__name__}")
+    return face_areas(mesh.positions, mesh.faces)
 
 
 def sample_surface(mesh: TriMesh, n: int, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
     """(points (n, 3), face (n,) each point lies on), area-uniform; the same seed, the same points."""
-    if not isinstance(mesh, TriMesh):
-        raise GeometryError(f"sample_surface takes a TriMesh, got {type(mesh).__name__}")
+    area = _check_mesh(mesh, "sample_surface")
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 0:
         raise GeometryError(f"sample count must be a non-negative integer, got {n!r}")
-    area = face_areas(mesh.positions, mesh.faces)
     total = float(area.sum()) if len(area) else 0.0
     if n and not total > 0:
         raise GeometryError("cannot sample a surface of zero area")
