@@ -107,6 +107,7 @@ CASES = {
     "revolve-torus": Case("revolve", "torus", {"revolve": {"angle": 270.0}}),
     "revolve-sphere": Case("revolve", "sphere", {"revolve": {"samples": 5}}),
     "revolve-half-vase": Case("revolve", "half-vase", {"revolve": {"angle": 300.0}}),
+    "revolve-goblet": Case("revolve", "goblet", {"revolve": {"curve_kind": "bezier"}}),
     "sweep-helix": Case("sweep", "helix", {"sweep": {"section": "circle"}}),
     "sweep-inflection-frenet": Case("sweep", "inflection-frenet", {"sweep": {"frames": "rmf"}}, size=400),
     "sweep-inflection-rmf": Case("sweep", "inflection-rmf", {"sweep": {"frames": "frenet"}}, size=400),

@@ -125,7 +125,7 @@ def test_the_presets_build_and_differ():
             g = scene().build(from_dict(scene.Params, preset.get(scene.name, {}), scene.name))
             assert _triangles(g) > 0 and np.isfinite(g.positions).all() and "closed form" not in g.info
             built[(scene.name, name)] = g.positions
-    assert set(RevolveScene.presets) == {"vase", "torus", "sphere", "terrain", "half-vase"}
+    assert set(RevolveScene.presets) == {"vase", "torus", "sphere", "terrain", "half-vase", "goblet"}
     assert set(SweepScene.presets) == {"helix", "inflection-frenet", "inflection-rmf", "extrude-twist"}
     a, b = built[("sweep", "inflection-frenet")], built[("sweep", "inflection-rmf")]
     assert a.shape == b.shape and not np.allclose(a, b)
@@ -165,3 +165,43 @@ def test_the_issue_s_commands_work_verbatim(capsys, tmp_path, argv):
     code, _, err = run(capsys, "render", *argv, "--size", "96x96", "--out", str(out))
     assert code == 0, err
     assert out.exists() and out.stat().st_size > 0
+
+
+def test_a_curve_profile_from_the_curve_scene_revolves_exactly():
+    """A rational quadratic quarter circle (the curve scene's rational kind) from the axis to the
+    equator, turned about z: a hemisphere, every vertex at radius 1."""
+    import dataclasses
+
+    from viewer.scenes.revolve import RevolveParams, RevolveScene
+
+    w = float(np.sqrt(0.5))
+    p = dataclasses.replace(RevolveParams(), profile="curve", curve_kind="rational",
+                            curve_points=((0.0, 1.0), (1.0, 1.0), (1.0, 0.0)), curve_weights=(1.0, w, 1.0),
+                            samples=33, segments=24)
+    g = RevolveScene().build(p)
+    assert np.abs(np.linalg.norm(g.positions, axis=1) - 1.0).max() < 1e-12
+    normals_out = np.einsum("ij,ij->i", g.normals, g.positions)  # exact normals of a sphere: radial
+    assert np.abs(np.abs(normals_out) - 1.0).max() < 1e-6
+    # their side follows the profile's direction (to its right in the (r, z) plane): pole to
+    # equator faces inward, the same arc from the equator up faces out
+    reverse = dataclasses.replace(p, curve_points=p.curve_points[::-1])
+    g2 = RevolveScene().build(reverse)
+    assert np.sign(normals_out).mean() == -np.sign(np.einsum("ij,ij->i", g2.normals, g2.positions)).mean()
+
+
+def test_a_bspline_profile_is_the_de_boor_curve():
+    import dataclasses
+
+    from geometry.bezier.bspline import de_boor
+    from geometry.bezier.bspline_knots import open_uniform_knots
+    from viewer.scenes.revolve import RevolveParams, curve_profile
+
+    p = dataclasses.replace(RevolveParams(), profile="curve")
+    points, tangents = curve_profile(p)
+    control = np.asarray(p.curve_points)
+    knots = open_uniform_knots(len(control), p.curve_degree)
+    u = np.linspace(knots[p.curve_degree], knots[len(control)], 2001)
+    dense = de_boor(control, knots, p.curve_degree, u)
+    nearest = np.min(np.linalg.norm(points[:, None] - dense[None], axis=2), axis=1)
+    assert nearest.max() < 2e-3  # every sample on the curve (to the dense reference's spacing)
+    assert np.allclose(points[0], control[0]) and np.allclose(points[-1], control[-1])  # clamped ends

@@ -7,18 +7,36 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from geometry.errors import GeometryError
 from geometry.normals import vertex_normals
 from geometry.revolve import PROFILES, profile, revolve, revolve_counts
-from viewer.params import param
+from viewer.params import Numbers, Points2D, param
 from viewer.scenes.base import Draw, Lines, Scene, SceneGeometry, Source
 
 PROFILE_COLOR = (0.85, 0.35, 0.10)
+# a goblet: from the axis at the foot, out, in at the stem, out to the cup's rim (r, z)
+CURVE_POINTS = ((0.0, 0.0), (0.8, 0.0), (0.15, 0.2), (0.12, 0.9), (0.9, 1.1), (0.8, 1.9))
 AXIS_COLOR = (0.30, 0.30, 0.36)
 
 
 @dataclass(frozen=True)
 class RevolveParams:
-    profile: str = param("vase", choices=PROFILES, help="The profile (r, z) rotated about the z axis")
+    profile: str = param("vase", choices=(*PROFILES, "curve"),
+                         help="The profile (r, z) rotated about the z axis: a preset, or a curve of the curve "
+                              "scene's kinds from the control points below")
+    curve_kind: str = param("bspline", choices=("bezier", "piecewise", "rational", "bspline"), label="curve kind",
+                            help="profile=curve: a Bézier curve, a piecewise cubic, a rational curve or a B-spline",
+                            visible_when={"profile": "curve"})
+    curve_points: Points2D = param(CURVE_POINTS, min=0.0, max=100.0, length=(2, 64), label="curve points",
+                                   help="profile=curve: control points (r, z), r >= 0 (the axis is r = 0)",
+                                   visible_when={"profile": "curve"})
+    curve_weights: Numbers = param((), min=0.0, max=100.0, length=(0, 64), label="curve weights",
+                                   help="profile=curve: weights of a rational curve or NURBS (empty: all 1)",
+                                   visible_when={"profile": "curve"})
+    curve_degree: int = param(3, min=1, max=7, step=1, label="curve degree",
+                              help="profile=curve, curve kind bspline: the degree (open-uniform knots, so the "
+                                   "profile starts and ends at its end points)",
+                              visible_when={"profile": "curve"})
     segments: int = param(48, min=3, max=1024, step=1, help="n: angle steps around the axis")
     angle: float = param(360.0, min=1.0, max=360.0, step=1.0, help="Sweep angle in degrees; below 360 the surface stays open")
     samples: int = param(64, min=5, max=1024, step=1, help="K: points along the profile (one ring each)")
@@ -39,10 +57,12 @@ class RevolveScene(Scene):
         "sphere": {"revolve": {"profile": "sphere", "segments": 24, "samples": 13}, "display": {"strip_colors": True}},
         "terrain": {"revolve": {"profile": "terrain", "segments": 96, "samples": 129}},
         "half-vase": {"revolve": {"profile": "vase", "segments": 24, "angle": 180.0}, "display": {"wireframe": True}},
+        # a B-spline profile as the curve scene draws it: the goblet
+        "goblet": {"revolve": {"profile": "curve", "segments": 48, "samples": 96}},
     }
 
     def build(self, p: RevolveParams) -> SceneGeometry:
-        points, tangents = profile(p.profile, p.samples)
+        points, tangents = curve_profile(p) if p.profile == "curve" else profile(p.profile, p.samples)
         mesh = revolve((points, tangents), p.segments, p.angle)
         k = len(points)
         scale = max(float(np.abs(points).max()), 1e-300)
@@ -92,3 +112,37 @@ class RevolveScene(Scene):
         axis = np.array([[0.0, 0.0, lo - margin], [0.0, 0.0, hi + margin]])
         return [Lines(curve, "line_strip", PROFILE_COLOR, 2.5, label="profile (r, z), in the plane x = 0"),
                 Lines(axis, "lines", AXIS_COLOR, 1.2, label="axis of rotation")]
+
+
+def curve_profile(p: RevolveParams) -> tuple[np.ndarray, np.ndarray]:
+    """(points (K, 2), tangents (K, 2)) of the curve scene's curve of kind `curve_kind` through
+    `curve_points` (its pieces: viewer/scenes/curve.py, the same construction), sampled evenly in
+    each piece's parameter; tangents by central differences of the exact evaluation (h = 1e-6)."""
+    from geometry.bezier import rational_evaluate
+    from viewer.scenes.curve import CurveParams, CurveScene
+
+    points = np.asarray(p.curve_points, dtype=np.float64).reshape(-1, 2)
+    if (points[:, 0] < 0).any():
+        raise GeometryError("revolve.curve_points: r (the first coordinate) must be >= 0: the axis is r = 0")
+    curve = CurveParams(kind=p.curve_kind, points=p.curve_points, weights=p.curve_weights, degree=p.curve_degree,
+                        knots="open-uniform")
+    pieces = CurveScene()._pieces(curve) if p.curve_kind != "bspline" else _bspline_pieces(curve)
+    per = max(2, -(-p.samples // len(pieces)))
+    t = np.linspace(0.0, 1.0, per)
+    h = 1e-6
+    out_p, out_t = [], []
+    for k, (pts, w) in enumerate(pieces):
+        w = np.ones(len(pts)) if w is None else np.asarray(w, np.float64)
+        if (w <= 0).any():
+            raise GeometryError("revolve.curve_weights: a profile's weights must be > 0 (no points at infinity)")
+        tk = t if k == 0 else t[1:]  # pieces share their joint: sample it once
+        out_p.append(rational_evaluate(pts, w, tk))
+        lo, hi = np.clip(tk - h, 0, 1), np.clip(tk + h, 0, 1)
+        out_t.append((rational_evaluate(pts, w, hi) - rational_evaluate(pts, w, lo)) / (hi - lo)[:, None])
+    return np.concatenate(out_p), np.concatenate(out_t)
+
+
+def _bspline_pieces(curve):
+    from viewer.scenes import curve_bspline
+
+    return curve_bspline.pieces(curve)
