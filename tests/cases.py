@@ -112,6 +112,12 @@ CASES = {
     "sweep-inflection-frenet": Case("sweep", "inflection-frenet", {"sweep": {"frames": "rmf"}}, size=400),
     "sweep-inflection-rmf": Case("sweep", "inflection-rmf", {"sweep": {"frames": "frenet"}}, size=400),
     "sweep-extrude-twist": Case("sweep", "extrude-twist", {"sweep": {"twist": 0.0}}),
+    # deformation: each FFD preset with its lattice, each ARAP preset with its handles
+    "deform-ffd-bend": Case("deform", "ffd-bend", {"deform": {"amount": -1.0}}),
+    "deform-ffd-twist": Case("deform", "ffd-twist", {"deform": {"show_lattice": False}}),
+    "deform-ffd-taper": Case("deform", "ffd-taper", {"deform": {"lattice": (2.0, 2.0, 2.0)}}),
+    "deform-arap-bend": Case("deform", "arap-bend", {"deform": {"preset": "lift"}}),
+    "deform-arap-twist": Case("deform", "arap-twist", {"deform": {"amount": 2.0}}),
     # implicit surfaces: sphere tracing and marching of each preset, a level-set slice
     "implicit-csg-classic": Case("implicit", "csg-classic", {"implicit": {"example": "rounded"}}),
     "implicit-csg-mesh": Case("implicit", "csg-classic-mesh", {"implicit": {"resolution": 16}}),

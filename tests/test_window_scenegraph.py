@@ -61,3 +61,10 @@ def test_play_animates_the_solar_system_and_stops(driven):
 def test_a_scene_s_chart_is_plotted_in_the_panel(driven):
     _, r = driven
     assert r["chart_plotted"]
+
+
+def test_a_lattice_point_dragged_in_the_view_deforms_the_mesh(driven):
+    _, r = driven
+    assert r["deform_moved"].count(":") == 1  # one lattice point, by index: its new position
+    assert r["deform_camera_kept"]  # a drag on a handle does not orbit
+    assert r["deform_mesh_moved"] > 1e-3

@@ -170,5 +170,39 @@ frames(app, 8)
 results["chart_plotted"] = "chart" in app.panel.item_rects
 grab(app, OUT, "chart")
 
+# 8. the deform scene: a lattice point dragged in the 3D view becomes deform.moved, the mesh follows
+app.session.apply(Action(ActionKind.SCENE, value="deform"))
+app.session.apply(Action(ActionKind.PRESET, value="ffd-bend"))
+app.session.apply(Action(ActionKind.SET, "deform", "lattice", (2.0, 2.0, 2.0)))
+wait_for_build(app)
+frames(app, 4)
+from viewer.handles3d import project  # noqa: E402
+from viewer.scenes.deform import DeformScene  # noqa: E402
+
+settings = app.session.settings
+left, _, w, h = app.view_viewport()
+view, proj = Renderer.matrices(app.mesh, settings.display, settings.camera, (0, 0, w, h))
+handles = DeformScene.handles3d(settings.params)
+screen = project(handles, view, proj, (w, h))
+inside = (screen[:, 0] > 20) & (screen[:, 0] < w - 20) & (screen[:, 1] > 20) & (screen[:, 1] < h - 20)
+k = int(np.flatnonzero(inside)[np.argmin(screen[inside, 2])])  # the nearest on-screen lattice point
+px, py = (left + screen[k, 0]) / app._scale(), screen[k, 1] / app._scale()
+wx, wy = glfw.get_window_pos(window._window)
+before_positions = np.array(app.mesh.source.get_mesh().positions)
+xdo("mousemove", str(int(wx + px)), str(int(wy + py)))
+frames(app, 3)
+xdo("mousedown", "1")
+frames(app, 2)
+for step in range(1, 7):
+    xdo("mousemove", str(int(wx + px + 5 * step)), str(int(wy + py - 4 * step)))
+    frames(app, 2)
+xdo("mouseup", "1")
+frames(app, 4)
+wait_for_build(app)
+results["deform_moved"] = app.session.settings.params.moved
+results["deform_camera_kept"] = app.session.settings.camera == settings.camera
+after_positions = np.array(app.mesh.source.get_mesh().positions)
+results["deform_mesh_moved"] = float(np.abs(after_positions - before_positions).max())
+
 (OUT / "results.json").write_text(json.dumps(results, indent=1))
 window.close()

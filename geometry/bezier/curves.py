@@ -13,6 +13,8 @@ array, and the result has shape t.shape + (d,).
 
 from __future__ import annotations
 
+from math import comb
+
 import numpy as np
 
 from ..errors import GeometryError
@@ -61,6 +63,29 @@ def bernstein(n: int, t, derivative: int = 0) -> np.ndarray:
         d[..., :-1] -= b
         b = r * d
     return b
+
+
+def bernstein_rows(n: int, t: np.ndarray) -> np.ndarray:
+    """(n+1, N) B_i^n(t) = C(n, i) t^i (1 − t)^(n−i) for a 1-D t, one row per i.
+
+    The values of `bernstein(n, t).T` (a test holds them to 1e-14), in the layout a tensor sum
+    over many points wants (free-form deformation) and at a fraction of the cost: `bernstein`
+    builds an (N, r+1) array per degree step, and numpy's broadcasts over an inner axis of 2..5
+    entries run ~10x slower per value than over rows of N (benchmarks/deform.py); here 3n row
+    products. For t in [0, 1] the powers are products of numbers in [0, 1]: no cancellation, so
+    this is as accurate as the recurrence there."""
+    t = np.asarray(t, dtype=float)
+    s = 1.0 - t
+    tp = np.empty((n + 1, len(t)))
+    sp = np.empty((n + 1, len(t)))
+    tp[0] = 1.0
+    sp[0] = 1.0
+    for k in range(1, n + 1):  # the degree, not the points
+        np.multiply(tp[k - 1], t, out=tp[k])
+        np.multiply(sp[k - 1], s, out=sp[k])
+    out = tp * sp[::-1]
+    out *= np.array([comb(n, i) for i in range(n + 1)], dtype=float)[:, None]
+    return out
 
 
 def evaluate(points, t) -> np.ndarray:

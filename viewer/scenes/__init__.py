@@ -5,6 +5,7 @@ from __future__ import annotations
 from viewer.errors import SettingsError
 from viewer.scenes.base import Draw, Scene, SceneGeometry
 from viewer.scenes.curve import CurveScene
+from viewer.scenes.deform import DeformScene
 from viewer.scenes.implicit import ImplicitScene
 from viewer.scenes.patches import PatchScene, TeapotScene
 from viewer.scenes.resample import ResampleScene
@@ -22,7 +23,7 @@ from viewer.scenes.terrain import TerrainScene
 SCENES: dict[str, type[Scene]] = {
     cls.name: cls for cls in (ShapesScene, SphereScene, CurveScene, TeapotScene, PatchScene, SubdivisionScene, TerrainScene,
                               SimplifyScene, ResampleScene, SmoothScene, SceneGraphScene, RevolveScene,
-                              SweepScene, ImplicitScene, SamplingScene)
+                              SweepScene, DeformScene, ImplicitScene, SamplingScene)
 }
 
 
