@@ -65,13 +65,24 @@ def twist_lines(control: np.ndarray) -> list[Lines]:
     ninth of its length, which is b11 − P11 up to sign (geometry/bezier/twist.py); with no twist
     the arrow vanishes and b11 sits on P11."""
     figures = twist_parallelograms(control).reshape(-1, 4, 3)  # (P * 4 corners, 4 points)
-    edges = np.stack([figures, np.roll(figures, -1, axis=1)], axis=2).reshape(-1, 3)
+    edges = dashed(figures, np.roll(figures, -1, axis=1))
     corner = figures[:, 0]
     tip = corner + (twists(control) / 9.0).reshape(-1, 3)  # ∂²S/∂u∂v of a bicubic is 9 (b11 − P11) ± ...
     arrows = np.stack([corner, tip], axis=1).reshape(-1, 3)
-    return [Lines(edges, "lines", TWIST_FIGURE, 1.0, label="twist parallelograms (b00 b10 P11 b01)"),
+    return [Lines(edges, "lines", TWIST_FIGURE, 1.3, label="twist parallelograms (b00 b10 P11 b01), dashed"),
             Lines(arrows, "lines", TWIST_COLOR, 2.5, label="twist vectors / 9 at the corners"),
             Lines(tip, "points", TWIST_COLOR, 6.0, label="twist vectors / 9 at the corners")]
+
+
+DASHES = 6  # dashes along each side of a twist parallelogram
+
+
+def dashed(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Segments a -> b (any leading shape, last axis 3) as DASHES dashes each, with gaps between:
+    "lines" endpoints, (… · DASHES · 2, 3) flattened."""
+    t = np.linspace(0.0, 1.0, 2 * DASHES)  # dash k from t[2k] to t[2k+1]
+    points = a[..., None, :] + (b - a)[..., None, :] * t[:, None]
+    return points.reshape(-1, 3)
 
 
 def cpu_isolines(control: np.ndarray, lines: int) -> Lines:
