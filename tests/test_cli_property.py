@@ -367,7 +367,7 @@ def changed(before: dict, after: dict) -> set[str]:
     return {k for k, v in after.items() if before.get(k) != v}
 
 
-TABLE_SCENES = {"resample"}  # scenes whose render also writes a table (SceneGeometry.table)
+TABLE_SCENES = {"resample", "sampling"}  # scenes whose render also writes a table (SceneGeometry.table)
 
 
 def rendered_scene(argv: list[str], root: Path) -> str:

@@ -17,7 +17,7 @@ from geometry.regular_file import NO_WAIT, FileTooLarge, NotRegularFile, irregul
 from viewer.errors import SettingsError
 from geometry.quantities import SIMPLIFY_NAMES, SMOOTH_NAMES, STANDARD_NAMES, TERRAIN_NAMES
 from viewer.colormap import COLORMAPS, RANGE_MODES
-from viewer.params import Color, did_you_mean, from_dict, param, shown, spec_of, specs, to_dict
+from viewer.params import Color, did_you_mean, from_dict, listed, param, shown, spec_of, specs, to_dict
 
 FORMAT_VERSION = 1
 MAX_SETTINGS_BYTES = 1 << 20  # a settings file is a few kB; more is not one (and /dev/zero never ends)
@@ -235,7 +235,7 @@ def _scene(name: str):
 
     if name not in SCENES:
         raise SettingsError(f"unknown scene {shown(name)}; {did_you_mean(name, list(SCENES))}"
-                            f"valid scenes: {', '.join(SCENES)}")
+                            f"valid scenes: {listed(list(SCENES), name)}")
     return SCENES[name]
 
 

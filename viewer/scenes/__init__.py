@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from viewer.errors import SettingsError
+from viewer.params import listed, shown
 from viewer.scenes.base import Draw, Scene, SceneGeometry
 from viewer.scenes.curve import CurveScene
 from viewer.scenes.deform import DeformScene
@@ -35,7 +36,7 @@ def get_scene(name: str) -> type[Scene]:
     try:
         return SCENES[name]
     except KeyError:
-        raise SettingsError(f"unknown scene {name!r}; valid scenes: {', '.join(SCENES)}") from None
+        raise SettingsError(f"unknown scene {shown(name)}; valid scenes: {listed(list(SCENES), name)}") from None
 
 
 __all__ = ["Draw", "Scene", "SceneGeometry", "SCENES", "get_scene", "scene_names"]
