@@ -18,7 +18,8 @@ import re
 from geometry.errors import GeometryError
 from geometry.implicit.sdf import (AXIS_SWIZZLE, Box, Capsule, Cylinder, Difference, Intersection, Node, Plane,
                                    Rotate, RoundBox, Scale, SmoothDifference, SmoothIntersection, SmoothUnion,
-                                   Sphere, Tanglecube, Torus, Translate, Union, lipschitz)
+                                   Sphere, Tanglecube, Torus, Translate, Union)
+from geometry.implicit.evaluate import lipschitz
 
 MARKER = "#pragma tessera_sdf"
 

@@ -17,14 +17,14 @@ The GLSL twin of every primitive and operator is in viewer/implicit_glsl.py.
 from __future__ import annotations
 
 from .bounding import bounds
+from .evaluate import evaluate, gradient, lipschitz
 from .examples import EXAMPLES, example
 from .grid import grid_points, padded_bounds, sample_grid
 from .marching_cubes import marching_cubes, polygonize
 from .sdf import (NODE_TYPES, PRIMITIVES, Box, Capsule, Cylinder, Difference, Intersection, Node, Plane,
                   Rotate, RoundBox, Scale, SmoothDifference, SmoothIntersection, SmoothUnion, Sphere,
-                  Tanglecube, Torus, Translate, Union, evaluate, gradient, lipschitz)
+                  Tanglecube, Torus, Translate, Union)
 from .tree import from_dict, to_dict
-
 from .slices import Slice, marching_squares, slice_values, zero_contour
 
 __all__ = ["EXAMPLES", "NODE_TYPES", "PRIMITIVES", "Box", "Capsule", "Cylinder", "Difference", "Intersection",

@@ -7,7 +7,8 @@ import numpy as np
 
 from ..errors import GeometryError
 from .bounding import bounds as node_bounds
-from .sdf import Node, evaluate
+from .evaluate import evaluate
+from .sdf import Node
 
 
 def grid_points(lo, hi, resolution: int):

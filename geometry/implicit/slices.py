@@ -18,7 +18,8 @@ import numpy as np
 from ..errors import GeometryError
 from ..validate import choice, integer, number
 from .grid import padded_bounds
-from .sdf import Node, evaluate
+from .evaluate import evaluate
+from .sdf import Node
 
 PLANES = {"x": (1, 2), "y": (2, 0), "z": (0, 1)}  # the plane's (u, v) axes
 
