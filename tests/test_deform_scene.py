@@ -71,3 +71,14 @@ def test_the_arap_handle_is_dragged_as_an_offset_and_keeps_edges_better_than_lap
 def test_bad_settings_say_which_key(values, words):
     with pytest.raises(GeometryError, match=words):
         DeformScene().build(_p(**values))
+
+
+def test_the_handles_remembered_for_the_window_stay_few_over_a_long_drag():
+    from viewer.scenes import deform
+
+    p = _p(preset="none", lattice=(1.0, 1.0, 1.0))
+    for k in range(deform.HANDLES_KEPT + 10):  # a drag: a new lattice position each step
+        p = dataclasses.replace(p, moved=f"1,1,1: {1.0 + 0.01 * k},1,1")
+        DeformScene().build(p)
+    assert len(deform._HANDLES) <= deform.HANDLES_KEPT
+    assert len(DeformScene.handles3d(p)) == 8  # the last build's, which the view shows

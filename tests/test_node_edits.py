@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from viewer.errors import SettingsError
-from viewer.node_edits import (NodeEdit, euler_quaternion, format_edits, parse_edits, quat_mul, quaternion_euler,
+from viewer.node_edits import (NodeEdit, euler_quaternion, format_edits, parse_edits, quaternion_euler,
                                set_edit)
 
 
@@ -71,8 +71,3 @@ def test_quaternion_euler_inverts_euler_quaternion_away_from_gimbal_lock():
     for angles in itertools.product((-150, -20, 0, 35, 170), (-80, -10, 0, 45, 85), (-120, 0, 60)):
         back = quaternion_euler(euler_quaternion(angles))
         assert np.allclose(back, angles, atol=1e-9), (angles, back)
-
-
-def test_quat_mul_composes_rotations():
-    a, b = euler_quaternion((0, 0, 90)), euler_quaternion((90, 0, 0))
-    assert np.allclose(_quat_matrix(quat_mul(a, b)), _quat_matrix(a) @ _quat_matrix(b), atol=1e-12)

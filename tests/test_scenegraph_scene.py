@@ -268,3 +268,25 @@ def test_the_robot_shows_where_its_end_effector_is():
         assert np.allclose(shown[joints], graph.world(graph.find("effector"))[:3, 3], atol=1e-4)
     a, b = shown.values()
     assert np.linalg.norm(a - b) > 0.1  # bending the joints moves it
+
+
+def test_the_tree_lists_the_first_rows_and_the_way_to_a_deep_selection_in_order():
+    from viewer.scene_graph_overlays import TREE_ROWS, tree_rows
+
+    graph = example("forest", trees=900)
+    selected = graph.find("tree_850")
+    rows = tree_rows(graph, selected)
+    order = graph.preorder()[0]
+    keep = set(graph.ancestors(selected)) | {selected}
+    naive = [int(i) for k, i in enumerate(order) if k < TREE_ROWS or int(i) in keep]  # the plain walk
+    assert [r[2] for r in rows["rows"]] == [graph.path(i) for i in naive]
+    assert rows["hidden"] == graph.n_nodes - len(naive) > 0
+    assert [r[2] for r in rows["rows"] if r[4]] == [graph.path(selected)]
+
+
+def test_a_click_that_picks_a_node_selects_it_and_other_picks_change_nothing():
+    p = _params()
+    q = SceneGraphScene.picked(p, {"node": "WORLD/table1Trans/table1Rot/top1Trans", "node_face": 3})
+    assert q.node == "WORLD/table1Trans/table1Rot/top1Trans"
+    assert SceneGraphScene.picked(q, {"node": q.node}) is q
+    assert SceneGraphScene.picked(p, {}) is p

@@ -76,3 +76,31 @@ def until(app: App, done, limit: int = 3000) -> None:
 def wait_for_build(app: App) -> None:
     """Frames until no build is pending and the settings' scene is on screen (or has failed)."""
     until(app, lambda: not app.builder.pending and app.session.build_request(app.builder.cached) is None)
+
+
+def window_points(app: App, points: np.ndarray) -> np.ndarray:
+    """(K, 3) world points -> (K, 3): x, y in window points (as xdotool's offsets from the
+    window's corner take them) and the clip w, as the 3D view draws them now."""
+    from viewer.handles3d import project
+    from viewer.renderer import Renderer
+
+    settings = app.session.settings
+    left, _, w, h = app.view_viewport()
+    view, proj = Renderer.matrices(app.mesh, settings.display, settings.camera, (0, 0, w, h))
+    s = project(np.asarray(points, np.float64).reshape(-1, 3), view, proj, (w, h))
+    scale = app._scale()
+    return np.column_stack([(left + s[:, 0]) / scale, s[:, 1] / scale, s[:, 2]])
+
+
+def drag(app: App, x: float, y: float, dx: float, dy: float, steps: int = 6) -> None:
+    """A left-button drag with the real pointer from window point (x, y), `steps` moves of (dx, dy)."""
+    wx, wy = glfw.get_window_pos(app.window._window)
+    xdo("mousemove", str(int(wx + x)), str(int(wy + y)))
+    frames(app, 3)
+    xdo("mousedown", "1")
+    frames(app, 2)
+    for step in range(1, steps + 1):
+        xdo("mousemove", str(int(wx + x + dx * step)), str(int(wy + y + dy * step)))
+        frames(app, 2)
+    xdo("mouseup", "1")
+    frames(app, 4)

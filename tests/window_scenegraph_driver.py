@@ -25,7 +25,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from viewer.actions import Action, ActionKind  # noqa: E402
 from viewer.app import App, open_window  # noqa: E402
 from viewer.settings import Settings  # noqa: E402
-from window_driver_tools import changed_fraction, click, frames, grab, view_of, wait_for_build, xdo  # noqa: E402
+from window_driver_tools import (changed_fraction, click, drag, frames, grab, view_of, wait_for_build,  # noqa: E402
+                                 window_points, xdo)
 
 OUT = Path(sys.argv[1])
 results: dict = {}
@@ -70,25 +71,14 @@ results["edited_view_change"] = changed_fraction(view_of(app, selected), view_of
 # moves the node, and the camera stays where it was
 import numpy as np  # noqa: E402
 
-from viewer.renderer import Renderer  # noqa: E402
-
 settings = app.session.settings
-left, _, w, h = app.view_viewport()
-view, proj = Renderer.matrices(app.mesh, settings.display, settings.camera, (0, 0, w, h))
-origin = np.append(app.mesh.tree["selected"]["world"][:3, 3], 1.0) @ (view.astype(float) @ proj.astype(float))
-sx = (left + (origin[0] / origin[3] + 1) / 2 * w) / app._scale()
-sy = (1 - origin[1] / origin[3]) / 2 * h / app._scale()
+sx, sy, _ = window_points(app, app.mesh.tree["selected"]["world"][:3, 3])[0]
 camera_before, edits_before = settings.camera, settings.params.edits
+wx, wy = glfw.get_window_pos(window._window)
 xdo("mousemove", str(int(wx + sx)), str(int(wy + sy)))
 frames(app, 4)
 results["gizmo_hovered"] = app.gizmo.captures_mouse()
-xdo("mousedown", "1")
-frames(app, 3)
-for step in range(1, 7):
-    xdo("mousemove", str(int(wx + sx + 6 * step)), str(int(wy + sy - 3 * step)))
-    frames(app, 2)
-xdo("mouseup", "1")
-frames(app, 4)
+drag(app, sx, sy, 6, -3)
 wait_for_build(app)
 results["gizmo_edits"] = app.session.settings.params.edits
 results["gizmo_edit_changed"] = app.session.settings.params.edits != edits_before
@@ -176,28 +166,16 @@ app.session.apply(Action(ActionKind.PRESET, value="ffd-bend"))
 app.session.apply(Action(ActionKind.SET, "deform", "lattice", (2.0, 2.0, 2.0)))
 wait_for_build(app)
 frames(app, 4)
-from viewer.handles3d import project  # noqa: E402
 from viewer.scenes.deform import DeformScene  # noqa: E402
 
 settings = app.session.settings
 left, _, w, h = app.view_viewport()
-view, proj = Renderer.matrices(app.mesh, settings.display, settings.camera, (0, 0, w, h))
-handles = DeformScene.handles3d(settings.params)
-screen = project(handles, view, proj, (w, h))
-inside = (screen[:, 0] > 20) & (screen[:, 0] < w - 20) & (screen[:, 1] > 20) & (screen[:, 1] < h - 20)
+screen = window_points(app, DeformScene.handles3d(settings.params))
+inside = (screen[:, 0] > (left + 20) / app._scale()) & (screen[:, 0] < (left + w - 20) / app._scale()) \
+    & (screen[:, 1] > 20) & (screen[:, 1] < (h - 20) / app._scale())
 k = int(np.flatnonzero(inside)[np.argmin(screen[inside, 2])])  # the nearest on-screen lattice point
-px, py = (left + screen[k, 0]) / app._scale(), screen[k, 1] / app._scale()
-wx, wy = glfw.get_window_pos(window._window)
 before_positions = np.array(app.mesh.source.get_mesh().positions)
-xdo("mousemove", str(int(wx + px)), str(int(wy + py)))
-frames(app, 3)
-xdo("mousedown", "1")
-frames(app, 2)
-for step in range(1, 7):
-    xdo("mousemove", str(int(wx + px + 5 * step)), str(int(wy + py - 4 * step)))
-    frames(app, 2)
-xdo("mouseup", "1")
-frames(app, 4)
+drag(app, screen[k, 0], screen[k, 1], 5, -4)
 wait_for_build(app)
 results["deform_moved"] = app.session.settings.params.moved
 results["deform_camera_kept"] = app.session.settings.camera == settings.camera

@@ -38,12 +38,11 @@ class NodeGizmo:
     def __init__(self, app):
         self.app = app
         self.operation = "translate"  # the panel's choice (TreePanel)
+        self._shown = False  # drawn in the last frame: only then can the pointer be on it
 
     def captures_mouse(self) -> bool:
         """The pointer is on the gizmo (or drags it): a press there is the gizmo's, not an orbit."""
         return self._shown and (G.is_over() or G.is_using())
-
-    _shown = False
 
     def draw(self) -> list[Action]:
         """Call between imgui.new_frame() and imgui.render(): the gizmo of the selected node, if

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from geometry.scene_graph.transform import Transform, matrix_quaternion, quaternion_matrix
 from viewer.errors import SettingsError
 
 KEY = "scenegraph.edits"
@@ -95,29 +96,18 @@ def _tuple(v):
 
 
 def euler_quaternion(degrees) -> np.ndarray:
-    """The unit quaternion (x, y, z, w) of a rotation about x, then y, then z (fixed axes)."""
-    hx, hy, hz = (math.radians(a) / 2 for a in degrees)
-    qx = np.array([math.sin(hx), 0.0, 0.0, math.cos(hx)])
-    qy = np.array([0.0, math.sin(hy), 0.0, math.cos(hy)])
-    qz = np.array([0.0, 0.0, math.sin(hz), math.cos(hz)])
-    return quat_mul(qz, quat_mul(qy, qx))
+    """The unit quaternion (x, y, z, w) of a rotation about x, then y, then z (fixed axes):
+    R = Rz Ry Rx, through the scene graph's own conversions (geometry/scene_graph/transform.py)."""
+    rx, ry, rz = (Transform.from_axis_angle(axis, float(a)).to_matrix()[:3, :3] for axis, a in zip(np.eye(3), degrees))
+    return np.array(matrix_quaternion(rz @ ry @ rx))
 
 
 def quaternion_euler(q) -> tuple[float, float, float]:
     """XYZ fixed-axis Euler angles (degrees) of the unit quaternion q = (x, y, z, w): the inverse
-    of euler_quaternion away from gimbal lock (y = ±90°)."""
-    x, y, z, w = (float(c) for c in np.asarray(q) / np.linalg.norm(q))
-    rx = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
-    ry = math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
-    rz = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+    of euler_quaternion away from gimbal lock (y = ±90°). With R = Rz Ry Rx, R[2, 0] = −sin y,
+    R[2, 1] / R[2, 2] = tan x and R[1, 0] / R[0, 0] = tan z."""
+    r = quaternion_matrix(q)
+    rx = math.atan2(r[2, 1], r[2, 2])
+    ry = math.asin(max(-1.0, min(1.0, -r[2, 0])))
+    rz = math.atan2(r[1, 0], r[0, 0])
     return tuple(math.degrees(a) for a in (rx, ry, rz))  # type: ignore[return-value]
-
-
-def quat_mul(a, b) -> np.ndarray:
-    """Hamilton product a * b of (x, y, z, w) quaternions: rotate by b, then by a."""
-    ax, ay, az, aw = a
-    bx, by, bz, bw = b
-    return np.array([aw * bx + ax * bw + ay * bz - az * by,
-                     aw * by - ax * bz + ay * bw + az * bx,
-                     aw * bz + ax * by - ay * bx + az * bw,
-                     aw * bw - ax * bx - ay * by - az * bz])

@@ -112,14 +112,13 @@ def tree_rows(graph: SceneGraph, selected: int | None) -> dict:
     TREE_ROWS of them (the selected node and its ancestors always in), how many were left out,
     and the selected node's path, local translation, rotation (XYZ degrees) and scale, and its
     and its parent's world matrices, for the editor and the gizmo."""
-    order = graph.preorder()[0]
-    rows = []
-    keep = set(graph.ancestors(selected)) | {selected} if selected is not None else set()
-    for i in order:
-        i = int(i)
-        if len(rows) >= TREE_ROWS and i not in keep:
-            continue
-        rows.append((int(graph.depth[i]), graph.name(i), graph.path(i), bool(graph.children(i)), i == selected))
+    order, position, _ = graph.preorder()
+    keep = [*graph.ancestors(selected), selected] if selected is not None else []
+    # the first TREE_ROWS in depth-first order and the way to the selection, in that order: a
+    # forest's 30,000 nodes are never walked one by one in Python
+    shown = np.union1d(np.arange(min(TREE_ROWS, len(order))), position[np.asarray(keep, np.int64)])
+    rows = [(int(graph.depth[i]), graph.name(i), graph.path(i), bool(graph.children(i)), i == selected)
+            for i in (int(order[k]) for k in shown)]
     chosen = None
     if selected is not None:
         t, r, s = local_trs(graph, selected)

@@ -4,8 +4,8 @@ moved over the view or a click landed, with picking on (P): other frames pay not
 
 from __future__ import annotations
 
-from viewer.actions import Action, ActionKind
 from viewer.picking import Picker, element_at
+from viewer.scenes import SCENES
 from viewer.selection import HIGHLIGHT, HOVER, PatchPick, highlight_patch
 
 CLICK_SLOP = 4  # points the pointer may move between press and release and still be a click
@@ -53,7 +53,7 @@ class WindowPicking:
         if self._select_at is not None:
             inspect.selected = self.pick_at(*self._select_at)
             self._select_at = None
-            self._select_node(inspect.selected)
+            self._clicked(inspect.selected)
         pointer, self._pointer = self._pointer, None
         if pointer is not None and not dragging:
             inspect.hover = self.pick_at(*pointer)
@@ -69,14 +69,13 @@ class WindowPicking:
         key = tuple((p.kind, p.index) if p else None for p in (inspect.hover, inspect.selected))
         return marks, key
 
-    def _select_node(self, pick) -> None:
-        """A click on a scene graph's node selects the node (its `node` setting), as its row in the
-        panel's tree does: the panel then shows its path, matrices and editor."""
+    def _clicked(self, pick) -> None:
+        """Tell the scene what a click picked (Scene.picked: the scene graph selects the node)."""
+        if pick is None or not getattr(pick, "fields", ()):
+            return
         session = self.app.session
-        node = pick.field("node") if pick is not None and hasattr(pick, "field") else None
-        params = session.settings.params
-        if node and hasattr(params, "node") and params.node != node:
-            session.apply(Action(ActionKind.SET, session.settings.scene, "node", node))
+        scene = SCENES[session.settings.scene]
+        session.edit_scene(lambda p: scene.picked(p, dict(pick.fields)))
 
     def _highlight(self, pick, color) -> list:
         if isinstance(pick, PatchPick):

@@ -279,6 +279,12 @@ class Scene:
         return params
 
     @staticmethod
+    def picked(params, fields: dict):
+        """`params` after a click in the view picked an element with these Source.fields (the
+        scene graph selects the node under it); unchanged by default."""
+        return params
+
+    @staticmethod
     def buttons(params) -> tuple[str, ...]:
         """The scene's own buttons for these parameters (the curve's "insert knot at t"); the
         panel shows them, and a press is press(params, label): an edit of the settings, as

@@ -14,6 +14,7 @@ so a drag only re-runs the iterations.
 from __future__ import annotations
 
 import dataclasses
+from collections import OrderedDict
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -39,7 +40,15 @@ BAR = "bar"  # the demo bar (geometry/deformation/shapes.py): not a file, not a 
 
 # the last build's lattice points / handle centre per settings key: the window's drag picks from
 # these on the UI thread, which must not read mesh files (Scene.handles3d)
-_HANDLES: dict[tuple, np.ndarray] = {}
+_HANDLES: OrderedDict[tuple, np.ndarray] = OrderedDict()
+HANDLES_KEPT = 32  # a drag makes a new key per step: keep the last few (the one on screen among them)
+
+
+def _remember_handles(p, points: np.ndarray) -> None:
+    _HANDLES[_key(p)] = points
+    _HANDLES.move_to_end(_key(p))
+    while len(_HANDLES) > HANDLES_KEPT:
+        _HANDLES.popitem(last=False)
 
 
 @dataclass(frozen=True)
@@ -133,14 +142,15 @@ class DeformScene(Scene):
         shape = _lattice_shape(p)
         lattice = Lattice.around(mesh.positions, shape)
         control = ffd_preset(p.preset, lattice, FFD_PRESETS[p.preset].amount * p.amount).copy()
-        for ijk, pos in parse_moved(p.moved, shape).items():
+        moved = parse_moved(p.moved, shape)
+        for ijk, pos in moved.items():
             control[ijk] = pos
         positions = ffd(lattice, control, mesh.positions)
         normals = ffd_normals(lattice, control, mesh.positions, vertex_normals(mesh.positions, mesh.faces))
-        _HANDLES[_key(p)] = control.reshape(-1, 3)
+        _remember_handles(p, control.reshape(-1, 3))
         info = {"lattice": f"{shape[0]} x {shape[1]} x {shape[2]} (degrees), {control[..., 0].size} control points",
                 "mesh V / F": f"{mesh.n_vertices:,} / {mesh.n_faces:,}",
-                "moved by hand": str(len(parse_moved(p.moved, shape)))}
+                "moved by hand": str(len(moved))}
         g = SceneGeometry(positions, normals, [Draw("triangles", mesh.faces)], info=info,
                           source=Source(TriMesh(positions, mesh.faces), name=f"{p.mesh}-ffd-{p.preset}"))
         if p.show_lattice:
@@ -159,7 +169,7 @@ class DeformScene(Scene):
         # depends on the settings alone (a saved settings file renders it again)
         result = solver.solve(targets, p.iterations)
         positions = result.positions
-        _HANDLES[_key(p)] = targets.mean(axis=0)[None]
+        _remember_handles(p, targets.mean(axis=0)[None])
         info = {"mesh V / F": f"{mesh.n_vertices:,} / {mesh.n_faces:,}",
                 "fixed / handle vertices": f"{len(fixed):,} / {len(handles):,}",
                 "energy (last iteration)": f"{result.energies[-1]:.4g}"}

@@ -8,6 +8,7 @@ its local translation, rotation and scale edited through `scenegraph.edits`; glT
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -170,6 +171,12 @@ class SceneGraphScene(Scene):
 
     # a view from inside the forest runs off every side of the picture: that is its point
     unframed_presets = ("forest-inside",)
+
+    @staticmethod
+    def picked(p: SceneGraphParams, fields: dict) -> SceneGraphParams:
+        """A click on a node selects it, as its row in the panel's tree does."""
+        node = fields.get("node")
+        return dataclasses.replace(p, node=node) if node and node != p.node else p
 
     def build(self, p: SceneGraphParams) -> SceneGeometry:
         graph, warnings, name = base_graph(p)
