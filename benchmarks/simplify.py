@@ -16,7 +16,9 @@ Part 3, the progressive mesh of a 100,000-face torus: build time, level extracti
 
 Part 4, numba's first-call compile (a fresh cache directory) and a later start (cache hit).
 
-    .venv/bin/python benchmarks/simplify.py [--repeat 5] [--parts 1234]
+Part 5, the cost of carrying an OBJ file's UVs per corner (wedges, seams kept) on spot.
+
+    .venv/bin/python benchmarks/simplify.py [--repeat 5] [--parts 12345]
 Ratios are the point, not the absolute numbers: the CPU is printed with them.
 """
 
@@ -166,6 +168,7 @@ def part1(repeat: int) -> dict:
     cell = 2.0 / grid
     runs = {
         "tessera qem (numba)": lambda: simplify(m, "qem", TARGET),
+        "tessera qem, area-weighted planes": lambda: simplify(m, "qem", TARGET, weighting="area"),
         "tessera melax (numba)": lambda: simplify(m, "melax", TARGET),
         "tessera clustering, barycenter": lambda: simplify(m, "clustering", 0, grid=grid),
         "tessera clustering, quadric": lambda: simplify(m, "clustering", 0, grid=grid, representative="quadric"),
@@ -324,15 +327,38 @@ def part4() -> None:
           f"(compiling), {times[1]:.1f} s in a later process (cache=True hit)")
 
 
+def part5(repeat: int) -> None:
+    from geometry.obj import read_obj
+    from geometry.simplification import decimate
+
+    obj = read_obj(REPO / "assets" / "spot" / "spot_triangulated.obj")
+    corners = obj.to_polymesh().triangulate_corners()
+    m = TriMesh(obj.positions, obj.face_vertices[corners])
+    uv = {"uv": (obj.texcoords[:, :2], obj.face_texcoords[corners])}
+    target = m.n_faces // 10
+    runs = {"qem, no attributes": lambda: decimate(m, "qem", target),
+            "qem, uv wedges, seams kept": lambda: decimate(m, "qem", target, corner_attributes=uv),
+            "qem, uv wedges, seam_weight=0": lambda: decimate(m, "qem", target, corner_attributes=uv, seam_weight=0.0)}
+    times, cpu, out = interleaved_ms(runs, repeat)
+    print(f"\nPart 5: spot {m.n_faces:,} -> {target:,} faces with its UVs carried per corner (wedges.py; no peer: "
+          "pymeshlab's texture-aware collapse refuses these wedges, 'some faces without texture')")
+    print("| variant | ms | cpu ms | wedges / vertices | Hausdorff / diag |")
+    print("|---|---|---|---|---|")
+    for name, t in times.items():
+        d = out[name]
+        w = len(d.corner_attributes["uv"][0]) if d.corner_attributes else d.mesh.n_vertices
+        print(f"| {name} | {t:.1f} | {cpu[name]:.1f} | {w:,} / {d.mesh.n_vertices:,} | {error(m, d.mesh):.5f} |")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=5)
-    ap.add_argument("--parts", default="1234", help="which parts to run, e.g. 1 or 13")
+    ap.add_argument("--parts", default="12345", help="which parts to run, e.g. 1 or 13")
     args = ap.parse_args()
     import numba
 
     print(f"CPU: {cpu_name()} ({os.cpu_count()} cores); numpy {np.__version__}, numba {numba.__version__}\n")
-    for key, part in (("1", part1), ("2", part2), ("3", part3)):
+    for key, part in (("1", part1), ("2", part2), ("3", part3), ("5", part5)):
         if key in args.parts:
             part(args.repeat)
     if "4" in args.parts:

@@ -180,3 +180,58 @@ def test_the_edge_cost_heatmap_bins_every_edge_cheapest_first():
     assert heat[0].label.startswith("cheapest") and heat[-1].label.startswith("dearest")
     off = SimplifyScene().build(dataclasses.replace(p, edge_costs=False))
     assert not [line for line in off.lines if line.width == 1.6]
+
+
+def test_carried_uvs_colour_the_wedges_and_keep_spot_s_seams():
+    from viewer.scenes.simplify import file_uvs, with_uvs
+
+    g = _build(mesh="spot", attributes="uv")
+    mesh = g.source.mesh
+    values, index = file_uvs("spot", 0.0)
+    _, carried, carried_index = with_uvs("spot", 0.0, "qem", mesh.n_faces)
+    # one drawn vertex per wedge, more than the mesh's vertices (seams), each at its vertex
+    assert len(g.positions) == len(carried) > mesh.n_vertices
+    np.testing.assert_array_equal(g.positions, mesh.positions[g.source.vertex_of])
+    assert g.colors.shape == (len(carried), 3) and "wedges" in g.info["attributes"]
+    # a vertex with two wedges shows two colours: the seam is not averaged away
+    split = np.bincount(g.source.vertex_of, minlength=mesh.n_vertices) > 1
+    v = int(np.flatnonzero(split)[0])
+    assert len(np.unique(g.colors[g.source.vertex_of == v], axis=0)) >= 2
+    # and the colours are the carried uvs, scaled to the file's range
+    lo, hi = carried.min(axis=0), carried.max(axis=0)
+    np.testing.assert_allclose(g.colors[:, :2], (carried - lo) / (hi - lo))
+    assert np.all(carried >= values.min(axis=0) - 1e-12) and np.all(carried <= values.max(axis=0) + 1e-12)
+    # facet normals split per corner; the original beside gets colours too
+    for extra in ({"normals": "facet"}, {"original": "beside"}, {"normals": "facet", "original": "beside"}):
+        h = _build(mesh="spot", attributes="uv", error=False, **extra)
+        assert len(h.colors) == len(h.positions) == len(h.normals) == len(h.source.vertex_of)
+
+
+@pytest.mark.parametrize("extra, message", [
+    (["--set", "simplify.method=clustering"], "clustering does not; valid here: off"),
+    (["--set", "simplify.normals=file", "--set", "simplify.mesh=bob"], "with simplify.normals=file valid here: off"),
+    (["--set", "simplify.mesh=bunny"], "no v/vt"),
+    (["--set", "simplify.mesh=cube"], "'cube' is built in and has no texture coordinates; valid here: off"),
+])
+def test_carried_uvs_refuse_what_they_cannot_show_in_one_line(capsys, tmp_path, extra, message):
+    code, _, err = run(capsys, "render", "simplify", "--set", "simplify.attributes=uv", "--set", "simplify.mesh=spot",
+                       *extra, "--size", "32x32", "--out", str(tmp_path / "x.png"))
+    line = one_error_line(err)
+    assert code == 2 and message in line and "simplify.attributes=uv" in line, line
+
+
+def test_carried_uvs_are_seen_in_the_picture(capsys, tmp_path):
+    from PIL import Image
+
+    pictures = {}
+    for value in ("off", "uv"):
+        out = tmp_path / f"{value}.png"
+        code, _, err = run(capsys, "render", "simplify", "--set", "simplify.mesh=spot", "--set",
+                           f"simplify.attributes={value}", "--set", "simplify.error=false", "--size", "96x96",
+                           "--out", str(out))
+        assert code == 0, err
+        pictures[value] = np.asarray(Image.open(out).convert("RGB")).astype(int)
+    # the plain result is one warm material on a grey background: nowhere much greener than red;
+    # the uv colouring (u red, v green) has whole charts that are
+    green = {k: np.mean(p[..., 1] > p[..., 0] + 30) for k, p in pictures.items()}
+    assert green["off"] == 0 and green["uv"] > 0.02

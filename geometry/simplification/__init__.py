@@ -10,7 +10,8 @@
 The collapse methods keep a manifold mesh manifold with its genus and boundary loops (the link
 condition) and reject collapses that flip faces; they raise GeometryError for non-manifold or
 inconsistently oriented input. `decimate` returns the collapse record and carried attributes
-too; `ProgressiveMesh` (Hoppe 1996) stores the whole sequence once and extracts any level;
+too (per vertex, or per corner with seams kept: corner_attributes, wedges.py);
+`ProgressiveMesh` (Hoppe 1996) stores the whole sequence once and extracts any level;
 `topology_report` gives χ, genus and non-manifold elements of any result.
 """
 
@@ -20,6 +21,7 @@ from ..errors import GeometryError
 from ..mesh import TriMesh
 from ._prepare import check_target, prepare
 from ._result import CollapseRecord, Decimation, check_attributes, finish
+from .wedges import charts, check_corner_attributes, seam_edges
 from .report import TopologyReport, topology_report
 
 METHODS = ("clustering", "melax", "qem")
@@ -28,9 +30,12 @@ METHODS = ("clustering", "melax", "qem")
 def _run(mesh, method, target, options):
     prep = prepare(mesh, method)
     attrs = check_attributes(options.pop("attributes", None), mesh.n_vertices)
+    corners = charts(mesh.faces, check_corner_attributes(options.pop("corner_attributes", None), mesh.faces))
     if method == "qem":
         from .qem import run_qem
 
+        if corners:  # seams kept as boundaries are (wedges.seam_edges)
+            options["seams"] = seam_edges(prep.faces, corners)
         out = run_qem(prep, target, **options)
     else:
         from .melax import run_melax
@@ -38,7 +43,7 @@ def _run(mesh, method, target, options):
         out = run_melax(prep, target, **options)
     P, T, t_alive, kept, removed, cost, pos, t, nfaces, death = out
     rec = CollapseRecord(mesh.n_vertices, prep.n_edges, mesh.n_faces, kept, removed, cost, pos, t, nfaces, death)
-    return finish(P, T, t_alive, rec, attrs)
+    return finish(P, T, t_alive, rec, attrs, mesh, corners)
 
 
 def decimate(mesh: TriMesh, method: str, target_faces: int, **options) -> Decimation:
@@ -56,13 +61,15 @@ def simplify(mesh: TriMesh, method: str, target_faces: int, **options) -> TriMes
     when the cheapest costs more than max_error). Clustering's face count follows from its
     grid, so target_faces is only used to choose the grid when `grid` is not given.
 
-    Options: qem: boundary_weight=100.0, min_cos=0.0, max_error=inf; melax: min_cos=0.0;
+    Options: qem: boundary_weight=100.0, min_cos=0.0, max_error=inf, weighting="uniform" | "area",
+    seam_weight=100.0 (decimate with corner_attributes); melax: min_cos=0.0;
     clustering: grid, offset=0.0, representative="barycenter" | "quadric"."""
     if method not in METHODS:
         raise GeometryError(f"simplify: method must be one of {', '.join(METHODS)}, got {method!r}")
-    if "attributes" in options:
-        raise GeometryError("simplify returns the mesh only: decimate(mesh, method, target_faces, "
-                            "attributes=...) carries attributes through the collapses")
+    for key in ("attributes", "corner_attributes"):
+        if key in options:
+            raise GeometryError(f"simplify returns the mesh only: decimate(mesh, method, target_faces, "
+                                f"{key}=...) carries attributes through the collapses")
     if method == "clustering":
         from .clustering import cluster
 

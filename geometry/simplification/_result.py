@@ -10,6 +10,7 @@ from ..errors import GeometryError
 from ..mesh import TriMesh
 from ._engine import replay_attributes
 from ._prepare import compact
+from .wedges import carry_corner_attributes, representatives
 
 
 @dataclass(eq=False)
@@ -46,12 +47,15 @@ class CollapseRecord:
 
 @dataclass(eq=False)
 class Decimation:
-    """A simplified mesh, the original id of each of its vertices, attributes carried along."""
+    """A simplified mesh, the original id of each of its vertices, attributes carried along:
+    per vertex (attributes, along each collapsed edge) and per corner (corner_attributes, name ->
+    (values (W, d), index (F, 3)), wedges.py)."""
 
     mesh: TriMesh
     vertex_ids: np.ndarray
     record: CollapseRecord
     attributes: dict = field(default_factory=dict)
+    corner_attributes: dict = field(default_factory=dict)
 
 
 def check_attributes(attributes, n_vertices: int) -> dict:
@@ -67,9 +71,17 @@ def check_attributes(attributes, n_vertices: int) -> dict:
     return out
 
 
-def finish(positions, faces, t_alive, record: CollapseRecord, attributes: dict) -> Decimation:
+def finish(positions, faces, t_alive, record: CollapseRecord, attributes: dict, original: TriMesh | None = None,
+           corner_attributes: dict | None = None) -> Decimation:
     mesh, ids = compact(positions, faces[t_alive])
     carried = {}
     for name, a in attributes.items():
         carried[name] = replay_attributes(a.copy(), record.kept, record.removed, record.t)[ids]
-    return Decimation(mesh, ids, record, carried)
+    corners = {}
+    if corner_attributes:
+        out_of = np.full(len(positions), -1, dtype=np.int64)
+        out_of[ids] = np.arange(len(ids))
+        rep = representatives(len(positions), record.kept, record.removed)
+        corners = carry_corner_attributes(original.positions, original.faces, rep, out_of, np.flatnonzero(t_alive),
+                                          mesh.positions, mesh.faces, corner_attributes)
+    return Decimation(mesh, ids, record, carried, corners)

@@ -28,7 +28,7 @@ from ..mesh import TriMesh
 from . import decimate
 from ._prepare import prepare
 from .melax import melax_edge_costs
-from .qem import qem_edge_costs, vertex_quadrics
+from .qem import DEFAULT_WEIGHTING, qem_edge_costs, vertex_quadrics
 
 
 @njit(cache=True)
@@ -174,7 +174,8 @@ class ProgressiveMesh:
         if self.method == "qem":
             if self._q0 is None:  # the input's quadrics, once: a level's are sums of them
                 prep = prepare(TriMesh(self.positions0, self.faces), "qem")
-                self._q0 = vertex_quadrics(prep, float(self.options.get("boundary_weight", 100.0)))
+                self._q0 = vertex_quadrics(prep, float(self.options.get("boundary_weight", 100.0)),
+                                           self.options.get("weighting", DEFAULT_WEIGHTING))
             rep = np.empty(len(self._q0), dtype=np.int64)
             _representatives(np.arange(len(self._q0)), len(pos), self.parent, rep)
             q = np.zeros((len(pos), 10))

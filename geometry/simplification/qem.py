@@ -1,12 +1,23 @@
 """Quadric error metrics (Garland & Heckbert 1997): greedy edge collapse by a priority queue.
 
-Every vertex carries the sum of the area-weighted squared-distance quadrics of the planes of
-its faces; an edge's cost is the summed quadric at the edge's best point, the solution of the
+Every vertex carries the sum of the squared-distance quadrics of the planes of its faces; an
+edge's cost is the summed quadric at the edge's best point, the solution of the
 3x3 system ∇Q = 0, or, when that system is ill-conditioned (a flat or cylindrical
 neighbourhood), the best of the two endpoints and the midpoint, as the paper does. Boundary
 edges add a penalty plane through the edge, perpendicular to its face, weighted by
-`boundary_weight` times the squared edge length, so boundaries keep their shape; collapses
-that break the link condition or flip a face are rejected (_engine.py).
+`boundary_weight` times what a face's plane weighs (1, or the squared edge length for area
+weighting), so boundaries keep their shape; collapses that break the link condition or flip a
+face are rejected (_engine.py).
+
+Weighting: each plane counts once ("uniform", the default, as in Garland & Heckbert 1997) or by
+its face's area ("area", Garland 1999's thesis: independent of the tessellation). Measured at
+10 % of the faces (symmetric Hausdorff / RMS, fractions of the diagonal, 100k samples): spot
+0.0076 / 0.00167 uniform against 0.0100 / 0.00159 by area, the bunny 0.0098 / 0.00223 against
+0.0104 / 0.00195, bob 0.0031 / 0.00079 against 0.0039 / 0.00076; at 3 % and 20 % too uniform
+had the smaller Hausdorff error on all three, area the smaller RMS error. Area weighting lets a
+detail made of small faces go cheaply (spot's largest error sat where its faces are a
+fourteenth of the median area), and the Hausdorff error is a maximum. fast-simplification and
+pyfqmr (Forstmann's code), whose errors the issue compares with ours, add unit-normal planes too.
 
 The loop takes the cheapest edge from a queue of vertices keyed by their cheapest edge
 (qem_loop), updating the affected neighbours' keys in place after each collapse.
@@ -15,7 +26,9 @@ express (see benchmarks/simplify.py for the batched numpy alternative, measured)
 
 Attributes (UVs, normals, colours) are carried by linear interpolation along each collapsed
 edge, at the parameter of the new position's projection onto the edge (normals renormalized
-by the caller if they want unit length); they do not enter the quadric.
+by the caller if they want unit length); they do not enter the quadric. Per-corner attributes
+(an OBJ file's vt / vn, with seams) are interpolated after the collapses (wedges.py); their
+seams add penalty planes as boundaries do (`seam_weight`), so the charts keep their outlines.
 """
 
 from __future__ import annotations
@@ -23,6 +36,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from ..errors import GeometryError
 from . import _engine as E
 from ._heap import iheap_remove, iheap_set, top
 from ._prepare import Prepared
@@ -30,6 +44,9 @@ from ._rings import unit_normals
 
 # |det A| below this fraction of (trace A / 3)^3 means the optimal point is ill-determined
 _ILL_CONDITIONED = 1e-10
+# how each face's plane counts in its vertices' quadrics (see the module docstring)
+WEIGHTINGS = ("uniform", "area")
+DEFAULT_WEIGHTING = "uniform"
 
 
 def plane_quadrics(p: np.ndarray, normals: np.ndarray, weights: np.ndarray) -> np.ndarray:
@@ -41,31 +58,50 @@ def plane_quadrics(p: np.ndarray, normals: np.ndarray, weights: np.ndarray) -> n
     return q * weights[:, None]
 
 
-def vertex_quadrics(prep: Prepared, boundary_weight: float) -> np.ndarray:
-    """(V, 10) per-vertex quadrics: face planes weighted by area, plus boundary penalty planes."""
+def check_weighting(weighting) -> str:
+    if weighting not in WEIGHTINGS:
+        raise GeometryError(f"simplify('qem'): weighting must be one of {', '.join(WEIGHTINGS)}, got {weighting!r}")
+    return weighting
+
+
+def vertex_quadrics(prep: Prepared, boundary_weight: float, weighting: str = DEFAULT_WEIGHTING, seams=None,
+                    seam_weight: float = 100.0) -> np.ndarray:
+    """(V, 10) per-vertex quadrics: face planes, each of weight 1 ("uniform") or its area
+    ("area"), plus boundary penalty planes of weight boundary_weight times what a face weighs
+    there (1, or the squared edge length: the same units), and the same for `seams` ((S, 2)
+    edges, (S,) the face on the side of each; wedges.seam_edges) with seam_weight."""
+    area = check_weighting(weighting) == "area"
     p = prep.positions
     out = np.zeros((len(p), 10))
-    _face_quadrics(p, prep.faces, out)
+    _face_quadrics(p, prep.faces, out, area)
     if len(prep.boundary_edges) and boundary_weight > 0:
-        a, b = prep.boundary_edges[:, 0], prep.boundary_edges[:, 1]
-        e = p[b] - p[a]
-        m = np.cross(e, unit_normals(prep.inputs[0], prep.inputs[1], prep.boundary_faces))
-        lm = np.linalg.norm(m, axis=1)
-        m /= np.where(lm > 0, lm, 1.0)[:, None]
-        qb = plane_quadrics(p[a], m, boundary_weight * np.einsum("ij,ij->i", e, e))
-        _scatter_add(out, prep.boundary_edges, qb)
+        _add_penalty_planes(out, prep, prep.boundary_edges, prep.boundary_faces, boundary_weight, area)
+    if seams is not None and len(seams[0]) and seam_weight > 0:
+        _add_penalty_planes(out, prep, seams[0], seams[1], seam_weight, area)
     return out
 
 
+def _add_penalty_planes(out, prep: Prepared, edges, faces, weight: float, area: bool) -> None:
+    # the plane through each edge perpendicular to its face (Garland & Heckbert 1997's penalty)
+    p = prep.positions
+    a, b = edges[:, 0], edges[:, 1]
+    e = p[b] - p[a]
+    m = np.cross(e, unit_normals(prep.inputs[0], prep.inputs[1], faces))
+    lm = np.linalg.norm(m, axis=1)
+    m /= np.where(lm > 0, lm, 1.0)[:, None]
+    w = np.einsum("ij,ij->i", e, e) if area else np.ones(len(e))
+    _scatter_add(out, edges, plane_quadrics(p[a], m, weight * w))
+
+
 @njit(cache=True)
-def _face_quadrics(P, F, out):
-    # area-weighted plane quadric of every face added to its three vertices, in one pass
-    # (the numpy form, ten bincounts over (3F, 10) temporaries, took 8x as long)
+def _face_quadrics(P, F, out, area):
+    # the plane quadric of every face (weight 1, or its area) added to its three vertices, in
+    # one pass (the numpy form, ten bincounts over (3F, 10) temporaries, took 8x as long)
     for f in range(len(F)):
         nx, ny, nz, dbl = E.unit_normal(P, F, f)
         if dbl == 0.0:
             continue
-        w = 0.5 * dbl
+        w = 0.5 * dbl if area else 1.0
         i, j, k = F[f, 0], F[f, 1], F[f, 2]
         d = -(nx * P[i, 0] + ny * P[i, 1] + nz * P[i, 2])
         q = (nx * nx, nx * ny, nx * nz, nx * d, ny * ny, ny * nz, ny * d, nz * nz, nz * d, d * d)
@@ -285,7 +321,11 @@ def qem_loop(P, T, N0, Q, vstart, vcount, refs, vbound, target, max_cost, min_co
     a only raises the costs of a's edges (a's quadric grows by b's, and a sum of nonnegative
     quadrics has no smaller minimum): a neighbour's cheapest edge changes only if it led to a
     or b, and only those neighbours are re-costed (plus those whose cheapest was illegal,
-    whose surroundings just changed)."""
+    whose surroundings just changed).
+
+    Lazy re-costing (those neighbours left in the queue at their old key, a lower bound, and
+    re-costed when they reach the top) was measured (issue 13, 82k-face icosphere, 2-core Xeon):
+    no faster (CPU best of 11: 90 against 91 ms), and it reorders equal costs, so it is not used."""
     nv, nf = len(P), len(T)
     t_alive, v_alive, mark, face_death, counters = E.new_state(nv, nf, vstart, vcount)
     rec = E.new_record(nv)
@@ -310,10 +350,11 @@ def qem_loop(P, T, N0, Q, vstart, vcount, refs, vbound, target, max_cost, min_co
 
 
 def run_qem(prep: Prepared, target: int, *, boundary_weight: float = 100.0, min_cos: float = 0.0,
-            max_error: float = np.inf):
+            max_error: float = np.inf, weighting: str = DEFAULT_WEIGHTING, seams=None, seam_weight: float = 100.0):
     """The qem loop on prepared arrays; options: boundary penalty weight, the flip threshold
-    (cosine between a face's normal before and after), the largest quadric cost accepted."""
-    q = vertex_quadrics(prep, float(boundary_weight))
+    (cosine between a face's normal before and after), the largest quadric cost accepted, the
+    planes' weighting (WEIGHTINGS), attribute seams and their penalty weight."""
+    q = vertex_quadrics(prep, float(boundary_weight), weighting, seams, float(seam_weight))
     return qem_loop(prep.positions, prep.faces, prep.inputs, q, prep.vstart, prep.vcount, prep.refs,
                     prep.boundary_vertex, int(target), float(max_error), float(min_cos))
 

@@ -111,35 +111,45 @@ def test_closed_genus_one_stays_closed_manifold_genus_one(method):
         assert r.euler_characteristic == 0
 
 
-def _reference_normals(original: TriMesh, points: np.ndarray) -> np.ndarray:
-    # the original's normal at the face nearest each point (by a dense sampling of it)
+def _faces_away(original: TriMesh, out: TriMesh, slack: float = 0.1) -> np.ndarray:
+    """Faces of `out` whose normal is more than 90° from the original surface's near its centroid:
+    from the original normal at every dense sample no farther from the centroid than the
+    nearest sample plus `slack` times the face's size (centroid to farthest corner).
+
+    The slack is why the thin sheets pass (the bunny's ears, bob's handle): a coarse face lies
+    anywhere within its own size of the surface it replaces, so "the original normal at the
+    centroid" is one of the sheet's two sides, and the far side can be nearer by a few
+    thousandths of the face's size (the largest seen: 0.07, Melax on bob at 10 %). Elsewhere
+    the surface within that shell faces one way, so a flipped face is still caught (the test
+    below flips all of them)."""
     from scipy.spatial import cKDTree
 
     from geometry.sampling import sample_surface
 
     s, f = sample_surface(original, 200_000, seed=3)
-    _, i = cKDTree(s).query(points)
-    return face_normals(original.positions, original.faces)[f[i]]
-
-
-# Known misses, kept visible: on thin parts (the bunny's ears, bob's handle) a coarse face can lie
-# nearer the far side of the sheet than its own side, so "the original normal at the centroid"
-# points the other way for a face that never flipped (1 of 500 faces for QEM, 1 to 3 for Melax).
-_THIN = pytest.mark.xfail(strict=True, reason="a face near a thin sheet is nearest its far side")
+    n0 = face_normals(original.positions, original.faces)[f]
+    c = out.positions[out.faces].mean(axis=1)
+    size = np.linalg.norm(out.positions[out.faces] - c[:, None], axis=2).max(axis=1)
+    dist, idx = cKDTree(s).query(c, k=64)
+    within = dist <= dist[:, :1] + slack * size[:, None]
+    agree = np.einsum("ij,ikj->ik", face_normals(out.positions, out.faces), n0[idx]) > 0
+    return np.flatnonzero(~(agree & within).any(axis=1))
 
 
 @pytest.mark.parametrize("method, name, fraction", [
     ("qem", "spot", 0.1), ("qem", "spot", 0.02), ("qem", "bob", 0.1), ("qem", "bob", 0.02),
-    ("qem", "bunny", 0.02), pytest.param("qem", "bunny", 0.1, marks=_THIN),
+    ("qem", "bunny", 0.02), ("qem", "bunny", 0.1),
     ("melax", "spot", 0.1), ("melax", "bob", 0.02), ("melax", "bunny", 0.02),
-    pytest.param("melax", "bob", 0.1, marks=_THIN), pytest.param("melax", "bunny", 0.1, marks=_THIN),
+    ("melax", "bob", 0.1), ("melax", "bunny", 0.1),
 ])
 def test_no_face_turns_more_than_90_degrees_from_the_original(method, name, fraction):
     m = {"spot": spot, "bob": bob, "bunny": bunny}[name]()
     out = simplify(m, method, int(m.n_faces * fraction))
-    centroids = out.positions[out.faces].mean(axis=1)
-    dots = np.einsum("ij,ij->i", face_normals(out.positions, out.faces), _reference_normals(m, centroids))
-    assert np.all(dots > 0), f"{np.sum(dots <= 0)} faces face away from the original"
+    away = _faces_away(m, out)
+    assert len(away) == 0, f"{len(away)} faces face away from the original"
+    # the oracle sees flips: with every face turned over, all but the thin sheets' few are caught
+    flipped = _faces_away(m, TriMesh(out.positions, out.faces[:, ::-1]))
+    assert len(flipped) >= 0.95 * out.n_faces
 
 
 def holed_spot() -> TriMesh:
@@ -324,3 +334,15 @@ def test_a_target_at_or_above_the_face_count_returns_the_input(method):
         out = simplify(m, method, target)
         np.testing.assert_array_equal(out.positions, m.positions)
         np.testing.assert_array_equal(out.faces, m.faces)
+
+
+def test_qem_weighting_area_is_an_option_and_a_bad_one_is_named():
+    # area weighting trades Hausdorff error for RMS error (qem.py): on the bunny at 10 % its RMS
+    # error is the smaller, the uniform default's Hausdorff error the smaller
+    m = bunny()
+    t = m.n_faces // 10
+    uniform, area = simplify(m, "qem", t), simplify(m, "qem", t, weighting="area")
+    du, da = surface_distance(m, uniform, 50_000), surface_distance(m, area, 50_000)
+    assert da.rms < du.rms and du.hausdorff < da.hausdorff
+    with pytest.raises(GeometryError, match="weighting must be one of uniform, area, got 'volume'"):
+        simplify(m, "qem", t, weighting="volume")

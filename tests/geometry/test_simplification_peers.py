@@ -62,12 +62,10 @@ def test_qem_within_1_1x_of_pymeshlab(name):
     assert qem_error(name) <= 1.1 * surface_distance(m, theirs, SAMPLES).hausdorff
 
 
-# spot at 10 %: 0.0099 of the diagonal against fast-simplification's 0.0081 (its RMS error is
-# worse, 0.00188 against our 0.00157): the one target of the issue this does not meet
-@pytest.mark.parametrize("name", [
-    "bunny",
-    pytest.param("spot", marks=pytest.mark.xfail(strict=True, reason="Hausdorff 1.2x fast-simplification's on spot")),
-    "icosphere82k"])
+# spot at 10 % with area-weighted planes: 0.0100 of the diagonal against fast-simplification's
+# 0.0081: the largest error sat where spot's faces are smallest (a fourteenth of the median area),
+# which area weighting lets go cheaply; the default uniform weighting gives 0.0076 (qem.py)
+@pytest.mark.parametrize("name", NAMES)
 def test_qem_no_worse_than_fast_simplification(name):
     m = mesh(name)
     theirs = fast_simplification_result(m, m.n_faces // 10)

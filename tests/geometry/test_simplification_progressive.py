@@ -101,14 +101,15 @@ def test_geomorph_runs_from_the_coarse_level_to_the_fine_one(pm):
         pm.geomorph(800, 200)
 
 
-def _qem_cost_brute(m: TriMesh, a: int, b: int) -> float:
-    # Garland & Heckbert's cost from scratch: area-weighted plane quadrics, K = sum, min over x
+def _qem_cost_brute(m: TriMesh, a: int, b: int, weighting: str) -> float:
+    # Garland & Heckbert's cost from scratch: plane quadrics (of weight 1 or the face's area),
+    # K = sum, min over x
     p = m.positions
     q = np.zeros((4, 4))
     for f in m.faces:
         if a in f or b in f:
             n = np.cross(p[f[1]] - p[f[0]], p[f[2]] - p[f[0]])
-            area = np.linalg.norm(n) / 2
+            area = np.linalg.norm(n) / 2 if weighting == "area" else 1.0
             n /= np.linalg.norm(n)
             plane = np.append(n, -n @ p[f[0]])
             k = np.outer(plane, plane) * area
@@ -118,13 +119,14 @@ def _qem_cost_brute(m: TriMesh, a: int, b: int) -> float:
     return float(h @ q @ h)
 
 
-def test_qem_edge_costs_of_the_full_mesh_are_garland_heckbert_s():
-    pm = ProgressiveMesh(bumpy(2, seed=4), "qem")
+@pytest.mark.parametrize("weighting", ["uniform", "area"])
+def test_qem_edge_costs_of_the_full_mesh_are_garland_heckbert_s(weighting):
+    pm = ProgressiveMesh(bumpy(2, seed=4), "qem", weighting=weighting)
     edges, cost = pm.edge_costs(pm.n_max_faces)
     m = pm.level(pm.n_max_faces)
     for e in range(0, len(edges), 17):
         a, b = edges[e]
-        assert cost[e] == pytest.approx(_qem_cost_brute(m, a, b), rel=1e-6, abs=1e-14)
+        assert cost[e] == pytest.approx(_qem_cost_brute(m, a, b, weighting), rel=1e-6, abs=1e-14)
     # the first collapse is the cheapest edge
     first = pm.next_collapse(pm.n_max_faces)
     assert first.cost == pytest.approx(cost.min(), rel=1e-9)

@@ -6,6 +6,7 @@ error to the original measured (Hausdorff and RMS, by sampling).
 
 Melax and QEM run once per (mesh, method) as a progressive mesh (Hoppe 1996); `simplify.lod`
 then picks a level of it, a prefix of its buffers: moving the slider re-simplifies nothing.
+`simplify.attributes=uv` colours the result by the OBJ file's UVs carried per corner (wedges).
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from geometry.mesh import TriMesh
-from geometry.normals import vertex_normals
+from geometry.normals import face_normals, vertex_normals
 from geometry.quantities import Quantity
 from geometry.sections import grid_sections
 from geometry.errors import GeometryError
@@ -29,7 +30,7 @@ from viewer.colormap import sample
 from viewer.params import param
 from viewer.scenes.base import Draw, Lines, Scene, SceneGeometry, Source, report_progress
 from viewer.scenes.shading import triangle_list_geometry
-from viewer.scenes.subdivision import base_mesh, mesh_file, mesh_key, mesh_param, up_axis, z_up
+from viewer.scenes.subdivision import ASSETS, BUILT_IN, base_mesh, mesh_file, mesh_key, mesh_param, up_axis, z_up
 
 METHODS = ("qem", "melax", "clustering")
 COLLAPSE = ("melax", "qem")
@@ -78,6 +79,10 @@ class SimplifyParams:
     normals: str = param("vertex", choices=("vertex", "facet", "file"),
                          help="Averaged vertex normals, facet normals, or the OBJ file's own normals carried "
                               "through the collapses (melax, qem: interpolated along each collapsed edge)")
+    attributes: str = param("off", choices=("off", "uv"), label="carried attributes",
+                            help="uv: colour the result by the OBJ file's texture coordinates (u red, v green), "
+                                 "carried per corner through the collapses with their seams kept (wedges, "
+                                 "Hoppe 1999)", visible_when={"method": COLLAPSE})
 
 
 @lru_cache(maxsize=8)
@@ -111,6 +116,53 @@ def with_file_normals(name: str, stamp: float, method: str, target: int):
     d = decimate(original_mesh(name, stamp), method, target, attributes={"normal": file_normals(name, stamp)})
     n = d.attributes["normal"]
     return d.mesh, n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-30)
+
+
+@lru_cache(maxsize=8)
+def file_uvs(name: str, stamp: float) -> tuple[np.ndarray, np.ndarray]:
+    """The OBJ file's texture coordinates per corner of the mesh's triangles: (values (T, 2),
+    index (F, 3)), corner by corner as the triangulation takes them."""
+    if name in BUILT_IN and name not in ASSETS:
+        raise GeometryError(f"simplify.attributes=uv: {name!r} is built in and has no texture coordinates; valid here: off")
+    path = mesh_file(name, "simplify.attributes=uv")
+    obj = read_obj(path)
+    corners = obj.to_polymesh().triangulate_corners()
+    vt = obj.face_texcoords[corners]
+    problem = ("has corners without texture coordinates (no v/vt)" if (vt < 0).any() else
+               "triangulates differently from the mesh shown"
+               if not np.array_equal(obj.face_vertices[corners], original_mesh(name, stamp).faces) else None)
+    if problem:
+        raise GeometryError(f"simplify.attributes=uv: {path} {problem}; valid here: off")
+    return obj.texcoords[:, :2], vt
+
+
+@lru_cache(maxsize=16)
+def with_uvs(name: str, stamp: float, method: str, target: int):
+    """(mesh, uv values (W, 2), index (F, 3)): decimate() carries the file's UVs per corner,
+    each corner interpolated on its side of any seam, and QEM keeps the seams by penalty planes
+    (geometry/simplification/wedges.py); so this mesh is simplified again, not a level of the
+    progressive mesh."""
+    d = decimate(original_mesh(name, stamp), method, target, corner_attributes={"uv": file_uvs(name, stamp)})
+    values, index = d.corner_attributes["uv"]
+    return d.mesh, values, index
+
+
+def uv_geometry(mesh: TriMesh, values: np.ndarray, index: np.ndarray, normals: str, info: dict, name: str):
+    """One drawn vertex per wedge (per corner for facet normals), coloured by its uv: a seam
+    shows as a change of colour along an edge, an average across it would blur it."""
+    lo, hi = values.min(axis=0), values.max(axis=0)
+    rgb = np.column_stack([np.clip((values - lo) / np.where(hi > lo, hi - lo, 1.0), 0, 1), np.full(len(values), 0.35)])
+    wedge_vertex = np.zeros(len(values), dtype=np.int64)
+    wedge_vertex[index.reshape(-1)] = mesh.faces.reshape(-1)
+    if normals == "facet":
+        n = np.repeat(face_normals(mesh.positions, mesh.faces), 3, axis=0)
+        positions, colors = mesh.positions[mesh.faces].reshape(-1, 3), rgb[index].reshape(-1, 3)
+        faces, vertex_of = np.arange(3 * mesh.n_faces).reshape(-1, 3), mesh.faces.reshape(-1)
+    else:
+        n = vertex_normals(mesh.positions, mesh.faces, weighting="area")[wedge_vertex]
+        positions, colors, faces, vertex_of = mesh.positions[wedge_vertex], rgb, index, wedge_vertex
+    return SceneGeometry(positions, n, [Draw("triangles", faces)], info=info, colors=colors,
+                         source=Source(mesh, vertex_of, name))
 
 
 @lru_cache(maxsize=8)
@@ -217,6 +269,8 @@ def _add_beside(geometry: SceneGeometry, original: TriMesh) -> None:
     mine = np.arange(n) if source.vertex_of is None else np.asarray(source.vertex_of)
     geometry.positions = np.vstack([geometry.positions, original.positions + shift])
     geometry.normals = np.vstack([geometry.normals, vertex_normals(original.positions, original.faces, weighting="area")])
+    if geometry.colors is not None:  # the carried uvs' colours: the original in plain grey
+        geometry.colors = np.vstack([geometry.colors, np.full((original.n_vertices, 3), 0.7)])
     geometry.draws.append(Draw("triangles", original.faces + n))
     source.vertex_of = np.concatenate([mine, np.full(original.n_vertices, -1)])
     geometry.frame = np.vstack([original.positions, original.positions + shift])
@@ -243,6 +297,7 @@ class SimplifyScene(Scene):
         "geomorph": {"simplify": {"lod": 300, "morph": 0.3}},
         # bob's own normals (its OBJ has vn), interpolated through the collapses
         "bob-file-normals": {"simplify": {"mesh": "bob", "keep": 0.05, "normals": "file"}},
+        "spot-uv": {"simplify": {"mesh": "spot", "keep": 0.1, "attributes": "uv"}},  # per-corner UVs, seams kept
     }
 
     @staticmethod
@@ -297,7 +352,21 @@ class SimplifyScene(Scene):
                 if seg is not None:
                     lines.append(Lines(seg, "lines", NEXT_COLOR, 4.0, label=f"next collapse (cost {nxt.cost:.3g})"))
                 info["next collapse"] = f"vertex {nxt.removed} onto {nxt.kept}, cost {nxt.cost:.4g}"
-        if p.method == "clustering":
+        if p.attributes == "uv":
+            if p.method == "clustering":
+                raise GeometryError("simplify.attributes=uv: the collapse methods (qem, melax) carry the file's UVs; "
+                                    "clustering does not; valid here: off")
+            if p.normals == "file":
+                raise GeometryError("simplify.attributes=uv draws vertex or facet normals; with simplify.normals=file "
+                                    "valid here: off")
+            result, uv_values, uv_index = with_uvs(name, stamp, p.method, result.n_faces)
+            key = (p.method, "uv", result.n_faces)
+            lines = []  # the next collapse and the heatmap are the progressive mesh level's, not this mesh's
+            for k in ("next collapse", "geomorph"):
+                info.pop(k, None)
+            info["attributes"] = (f"the file's UVs per corner: {len(uv_values):,} wedges on {result.n_vertices:,} "
+                                  "vertices, seams kept (simplified again with the seams' penalty planes)")
+        if p.method == "clustering" or p.attributes == "uv":
             report = topology_report(result)
         else:
             # collapses under the link condition keep the topology: the input's report with the
@@ -313,7 +382,11 @@ class SimplifyScene(Scene):
             report_progress(1, 2, "step")
             d = error_to_original(name, stamp, key, result)
             info["Hausdorff / RMS"] = f"{d.hausdorff:.3g} / {d.rms:.3g} of the bounding-box diagonal"
-        if p.normals == "file":
+        if p.attributes == "uv":
+            geometry = uv_geometry(result, uv_values, uv_index, p.normals, info,
+                                   f"{Path(name).stem}-{p.method}-{result.n_faces}-uv")
+            info["normals"] = f"{p.normals}, on the welded mesh"
+        elif p.normals == "file":
             if p.method == "clustering":
                 raise GeometryError("simplify.normals=file: the collapse methods (qem, melax) carry the file's "
                                     "normals; clustering does not; valid here: vertex, facet")
@@ -324,7 +397,7 @@ class SimplifyScene(Scene):
         else:
             geometry = triangle_list_geometry(result.positions, result.faces, p.normals, "area", info=info,
                                               source=result, name=f"{Path(name).stem}-{p.method}-{result.n_faces}")
-        if p.method in COLLAPSE:
+        if p.method in COLLAPSE and p.attributes == "off":
             geometry.source.quantities = partial(collapse_costs, pm, target, result.n_vertices)
         if p.original == "overlay":
             lines.append(Lines(_edges(original), "lines", ORIGINAL_COLOR, 1.0, label="original edges", show_hidden=False))
