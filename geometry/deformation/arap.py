@@ -9,8 +9,9 @@ with cotangent weights w_ij = (cot α_ij + cot β_ij) / 2, the off-diagonal of t
 Laplacian (geometry/laplacian.py). Constrained vertices (fixed ones at rest, handles where the
 user drags them) are eliminated. Each iteration alternates
 
-- local step (polar.py): R_i from the SVD of S_i = Σ_j w_ij e_ij e'_ij^T = U Σ V^T, R_i = V U^T, the sign of
-  U's last column flipped when det(V U^T) < 0 (eq. 6 and the reflection remark after it);
+- local step (local_step.py, compiled per one-ring; polar.py, the vectorized form): R_i from the
+  SVD of S_i = Σ_j w_ij e_ij e'_ij^T = U Σ V^T, R_i = V U^T, the sign of U's last column flipped
+  when det(V U^T) < 0 (eq. 6 and the reflection remark after it);
 - global step: L p' = b, b_i = Σ_j (w_ij / 2)(R_i + R_j)(p_i − p_j) (eq. 8–9), L's free block
   factorized once per constraint set, so an iteration (and a drag) costs two triangular solves.
 
@@ -30,7 +31,8 @@ from ..errors import GeometryError
 from ..laplacian import cotangent_laplacian, topology
 from ..mesh import TriMesh
 from ..validate import all_finite, choice, float_array, integer
-from .polar import rotations_soa
+from .local_step import OneRings, rhs_and_energy, rotations_of
+from .polar import rotations_soa, rotations_svd
 
 WEIGHTS = ("cotangent", "uniform")
 
@@ -54,6 +56,7 @@ class _Operators(NamedTuple):
     signed: sp.csr_matrix  # (V, E) +1 at a, −1 at b: scatters an edge vector to both ends
     unsigned: sp.csr_matrix  # (V, E) |signed|: the covariance outer product is the same from both ends
     unused: np.ndarray  # (V,) no face uses the vertex: it stays at rest, outside the system
+    rings: OneRings  # the half-edges by vertex, for the compiled local step
 
 
 def _operators(mesh: TriMesh, weights: str) -> _Operators:
@@ -75,7 +78,7 @@ def _operators(mesh: TriMesh, weights: str) -> _Operators:
     unsigned = abs(signed).tocsr()
     # L = D^T diag(w) D with D the signed incidence: Σ w on the diagonal, −w_ij off it
     lap = (signed @ sp.diags(w) @ signed.T).tocsr()
-    return _Operators(p, a, b, w, e, w * e, lap, signed, unsigned, topo.unused)
+    return _Operators(p, a, b, w, e, w * e, lap, signed, unsigned, topo.unused, OneRings(p, a, b, w))
 
 
 def _indices(values, name: str, n: int) -> np.ndarray:
@@ -167,7 +170,22 @@ class ArapSolver:
 
     def local_step(self, positions: np.ndarray) -> tuple[np.ndarray, float, np.ndarray]:
         """Best rotations (V, 3, 3) of `positions`, the energy with them, and the global step's
-        right-hand side b (V, 3).
+        right-hand side b (V, 3): local_step.py's compiled one-ring loops, equal to
+        `local_step_numpy` up to rounding."""
+        g = self.ops.rings
+        p = np.ascontiguousarray(positions, dtype=np.float64)
+        n = len(p)
+        rot = np.empty((n, 3, 3))
+        ok = np.empty(n, dtype=np.bool_)
+        cov = rotations_of(g.ptr, g.nbr, g.we, p, rot, ok)
+        if not ok.all():  # rank 0 or 1: the rotation is not unique; take the SVD's choice (polar.py)
+            rot[~ok] = rotations_svd(cov[~ok])
+        rhs = np.empty((n, 3))
+        energy = rhs_and_energy(g.ptr, g.nbr, g.w, g.e, p, rot, rhs)
+        return rot, float(energy), rhs
+
+    def local_step_numpy(self, positions: np.ndarray) -> tuple[np.ndarray, float, np.ndarray]:
+        """`local_step` vectorized over edges with numpy: the reference it is tested against.
 
         Entry-major throughout: every array is one coordinate (or matrix entry) over all edges or
         vertices, gathered with 1-D takes; a (E, 3, 3) stack of gathered rotations would cost

@@ -11,9 +11,9 @@ and an affine map of the control points moves every point by the same map (the w
 The normals of the deformed surface follow from the Jacobian J = ∂X'/∂X: n' ∝ J^{-T} n
 (Sederberg & Parry, section 4; Barr 1984 for the normal rule).
 
-Evaluation is separable: the three univariate bases are computed once per point, (N, l+1),
-(N, m+1), (N, n+1), and the tensor sum is two small matrix products, never an (N, (l+1)(m+1)(n+1))
-weight matrix.
+Evaluation is separable: the three univariate bases are computed once per point, (l+1), (m+1),
+(n+1) values, never a (l+1)(m+1)(n+1)-weight row per point; `ffd` runs the sum compiled
+(ffd_kernel.py), `ffd_numpy` and the Jacobian as small matrix products.
 """
 
 from __future__ import annotations
@@ -26,6 +26,7 @@ from ..bezier.curves import bernstein, bernstein_rows
 from ..errors import GeometryError
 from ..mesh import as_positions
 from ..validate import all_finite, float_array, integer, number
+from .ffd_kernel import tensor_sum
 
 
 @dataclass(frozen=True, eq=False)  # arrays inside: identity equality and hash, never an elementwise ==
@@ -160,16 +161,25 @@ def _product(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return out
 
 
-BLOCK = 8192  # points per pass: the (25, BLOCK) (t, u) products stay in a 2 MB L2 cache
-
-
 def ffd(lattice: Lattice, control, points) -> np.ndarray:
     """(N, 3) points moved by the lattice with control points `control` (l+1, m+1, n+1, 3)
     (Sederberg & Parry 1986, eq. 2). Points outside the lattice follow the same polynomial
     (extrapolated), so keep the lattice around the mesh (`Lattice.around`).
 
-    Evaluated in blocks of BLOCK points: the whole chain (local coordinates, bases, tensor sum)
-    then runs on cache-resident rows, twice as fast at 100k points as one pass over all of them
+    Evaluated by the compiled chunked kernel of ffd_kernel.py; `ffd_numpy` is the same sum
+    vectorized with numpy, the reference the kernel is tested against."""
+    c = _control(lattice, control)
+    p = as_positions(points, "points")
+    return tensor_sum(p, lattice.origin, lattice.axes, c)
+
+
+BLOCK = 8192  # points per pass: the (25, BLOCK) (t, u) products stay in a 2 MB L2 cache
+
+
+def ffd_numpy(lattice: Lattice, control, points) -> np.ndarray:
+    """`ffd` with numpy: in blocks of BLOCK points the whole chain (local coordinates, bases,
+    tensor sum as one BLAS product per 512 points) runs on cache-resident rows, twice as fast
+    at 100k points as one pass over all of them, and 1.5-2x slower than the compiled kernel
     (benchmarks/deform.py)."""
     c = _control(lattice, control)
     p = as_positions(points, "points")

@@ -111,11 +111,13 @@ ARAP_PRESETS: dict[str, HandlePreset] = {
 END = 0.1  # each end region: this fraction of the long side
 
 
-def arap_preset(name: str, mesh: TriMesh, amount: float | None = None):
+def arap_preset(name: str, mesh: TriMesh, amount: float | None = None, fixed=None, handles=None):
     """(fixed, handles, handle_positions) for preset `name` ("bend", "twist", "lift"): the
     vertices in the low END of the longest axis fixed, those in the high END the handle, moved
     rigidly to where the preset's map takes the handle region's centre (position and rotation
-    from the map's Jacobian there, orthogonalized), so the handle itself is not stretched."""
+    from the map's Jacobian there, orthogonalized), so the handle itself is not stretched.
+    `fixed` or `handles` given (vertex indices, regions the user picked) replace the end regions;
+    the handles then move by the same rule, the map taken at their own centre."""
     p = ARAP_PRESETS[choice(name, "preset", tuple(ARAP_PRESETS))]
     amount = p.amount if amount is None else number(amount, "amount")
     if not isinstance(mesh, TriMesh):
@@ -126,8 +128,10 @@ def arap_preset(name: str, mesh: TriMesh, amount: float | None = None):
     if length == 0:
         raise GeometryError("the mesh has no extent: a handle preset needs a long axis")
     t = (x - centre) @ rows[0]
-    fixed = np.flatnonzero(t <= -length / 2 + END * length)
-    handles = np.flatnonzero(t >= length / 2 - END * length)
+    fixed = np.flatnonzero(t <= -length / 2 + END * length) if fixed is None else np.asarray(fixed, dtype=np.int64)
+    handles = np.flatnonzero(t >= length / 2 - END * length) if handles is None else np.asarray(handles, np.int64)
+    if len(handles) == 0:
+        raise GeometryError("the handle region is empty: a handle preset moves at least one vertex")
     c = x[handles].mean(axis=0)
     h = 1e-6 * length
     moved = _apply(p.move, np.concatenate([c[None], c + h * np.eye(3), c - h * np.eye(3)]), lo, hi, amount)

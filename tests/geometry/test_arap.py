@@ -113,6 +113,7 @@ def test_rotations_fix_reflections():
 
 
 def test_jacobi_rotations_equal_numpy_svd_with_the_reflection_fix():
+    from geometry.deformation.local_step import rotations_compiled
     from geometry.deformation.polar import rotations_svd
     rng = np.random.default_rng(4)
     cov = rng.normal(size=(2000, 3, 3))
@@ -125,6 +126,8 @@ def test_jacobi_rotations_equal_numpy_svd_with_the_reflection_fix():
     cov[620:700] *= 1e-30  # tiny and huge scales
     cov[700:800] *= 1e30
     assert np.abs(rotations(cov) - rotations_svd(cov)).max() <= 1e-9
+    # the compiled one-matrix kernel the solver's local step runs (local_step.py), on the same stack
+    assert np.abs(rotations_compiled(cov) - rotations_svd(cov)).max() <= 1e-9
     # on ARAP's own covariances (a bent bar's), as in the solver
     m = small_bar()
     fixed, handles, target = arap_preset("bend", m)
@@ -134,7 +137,20 @@ def test_jacobi_rotations_equal_numpy_svd_with_the_reflection_fix():
     ed = res.positions[o.a] - res.positions[o.b]
     c = (o.unsigned @ (o.we.T[:, :, None] * ed[:, None, :]).reshape(-1, 9)).reshape(-1, 3, 3)
     assert np.abs(rotations(c) - rotations_svd(c)).max() <= 1e-9
-    assert np.abs(rotations(c) - res.rotations).max() <= 1e-12
+    assert np.abs(res.rotations - rotations_svd(c)).max() <= 1e-9
+
+
+@pytest.mark.parametrize("mesh", [small_bar, jittered_bar])
+def test_compiled_local_step_equals_the_numpy_one(mesh):
+    m = mesh()
+    fixed, handles, target = arap_preset("twist", m)
+    s = ArapSolver(m, fixed, handles)
+    p = s.solve(target, iterations=2).positions
+    (r1, e1, b1), (r2, e2, b2) = s.local_step(p), s.local_step_numpy(p)
+    assert np.abs(r1 - r2).max() <= 1e-9
+    assert abs(e1 - e2) <= 1e-9 * e2
+    assert np.abs(b1 - b2).max() <= 1e-9 * np.abs(b2).max()
+    assert e1 > 1e-3  # a real deformation, not the rest pose
 
 
 def _libigl(m: TriMesh, fixed, handles, target, iterations):

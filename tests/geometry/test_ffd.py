@@ -99,6 +99,20 @@ def test_ffd_equals_the_triple_sum_written_out():
     assert np.abs(ffd(lat, c, pts) - ref).max() <= 1e-13
 
 
+@pytest.mark.parametrize("shape", SHAPES)
+def test_compiled_kernel_equals_the_numpy_form_across_chunks_and_outside_the_lattice(shape):
+    from geometry.deformation.ffd import ffd_numpy
+    from geometry.deformation.ffd_kernel import CHUNK
+    rng = np.random.default_rng(5)
+    lat = oblique_lattice(shape)
+    c = control_points(lat) + 0.3 * rng.normal(size=control_points(lat).shape)
+    # a count that is no multiple of the chunk, and points up to half a lattice outside
+    pts = lat.origin + (rng.random((3 * CHUNK + 17, 3)) * 2.0 - 0.5) @ lat.axes
+    ours, ref = ffd(lat, c, pts), ffd_numpy(lat, c, pts)
+    assert np.abs(ours - ref).max() <= 1e-13 * np.abs(ref).max()
+    assert np.abs(ours - pts).max() > 0.1  # the lattice really moved them
+
+
 @pytest.mark.parametrize("preset", ["bend", "twist", "taper"])
 def test_jacobian_and_normals_equal_finite_differences(preset):
     m = bar(20, 3, 3)

@@ -6,8 +6,10 @@ fixed, with the energy per iteration charted and the edge lengths compared with 
 editing (which the stats measure too).
 
 Everything the user changes is a setting — the dragged lattice points (`deform.moved`, absolute
-positions by lattice index) and the handle's offset (`deform.handle`) — so an edited deformation
-saves and renders like any other. The solver's factorization is cached per mesh and handle set,
+positions by lattice index), the handle's offset (`deform.handle`) and the fixed and handle
+regions picked on the mesh (`deform.fixed`, `deform.handles`: 'vertex:radius' lists, a click in
+the view with picking on and `deform.pick` set adds one) — so an edited deformation saves and
+renders like any other. The solver's factorization is cached per mesh and handle set,
 so a drag only re-runs the iterations.
 """
 
@@ -22,6 +24,7 @@ import numpy as np
 
 from geometry.deformation import (ARAP_PRESETS, FFD_PRESETS, ArapSolver, Lattice, arap_preset, bar, control_points,
                                   ffd, ffd_normals, ffd_preset)
+from geometry.deformation.regions import edge_graph, region
 from geometry.errors import GeometryError
 from geometry.mesh import TriMesh
 from geometry.normals import vertex_normals
@@ -36,6 +39,8 @@ PRESETS = tuple(dict.fromkeys((*FFD_PRESETS, *ARAP_PRESETS)))
 LATTICE_COLOR = (0.20, 0.35, 0.80)
 FIXED_COLOR = (0.15, 0.40, 0.85)
 HANDLE_COLOR = (0.95, 0.50, 0.05)
+PICK_MODES = ("none", "fixed", "handle")
+CLEAR = "clear picked regions"  # the panel's button (DeformScene.buttons)
 BAR = "bar"  # the demo bar (geometry/deformation/shapes.py): not a file, not a subdivision mesh
 
 # the last build's lattice points / handle centre per settings key: the window's drag picks from
@@ -76,6 +81,18 @@ class DeformParams:
                             visible_when={"method": "arap"})
     weights: str = param("cotangent", choices=("cotangent", "uniform"), help="ARAP: edge weights",
                          visible_when={"method": "arap"})
+    fixed: str = param("", help="ARAP: fixed regions 'vertex:radius; ...', the radius a fraction of the mesh's "
+                                "longest side, along the surface; empty: the preset's near end",
+                       visible_when={"method": "arap"})
+    handles: str = param("", help="ARAP: handle regions 'vertex:radius; ...', moved by the preset and the offset; "
+                                  "empty: the preset's far end. A vertex in both is a handle",
+                         visible_when={"method": "arap"})
+    pick: str = param("none", choices=PICK_MODES, label="a click adds",
+                      help="ARAP: what a click on the mesh adds with picking on (P): a fixed region, a handle "
+                           "region, or nothing", visible_when={"method": "arap"})
+    radius: float = param(0.08, min=0.0, max=1.0, step=0.01, label="region radius",
+                          help="ARAP: the radius of a region a click adds, a fraction of the mesh's longest side",
+                          visible_when={"method": "arap"})
 
 
 @lru_cache(maxsize=4)
@@ -91,13 +108,20 @@ def _lattice_shape(p: DeformParams) -> tuple[int, int, int]:
     return tuple(int(v) for v in p.lattice)  # type: ignore[return-value]
 
 
+def _short(entry: str, most: int = 40) -> str:
+    """An entry as an error quotes it: its repr, cut to `most` characters (a pasted megabyte
+    must not become the error line)."""
+    text = repr(entry)
+    return text if len(text) <= most else text[: most - 4] + "...'"
+
+
 def parse_moved(text: str, shape) -> dict[tuple[int, int, int], np.ndarray]:
     """deform.moved: 'i,j,k: x,y,z; ...' -> {(i, j, k): position}; errors name the entry."""
     out = {}
     for k, entry in enumerate(e.strip() for e in text.split(";")):
         if not entry:
             continue
-        where = f"deform.moved entry {k + 1} ({entry!r})"
+        where = f"deform.moved entry {k + 1} ({_short(entry)})"
         index, colon, xyz = entry.partition(":")
         try:
             ijk = tuple(int(v) for v in index.split(","))
@@ -107,13 +131,42 @@ def parse_moved(text: str, shape) -> dict[tuple[int, int, int], np.ndarray]:
         if not colon or len(ijk) != 3 or pos.shape != (3,) or not np.isfinite(pos).all():
             raise GeometryError(f"{where}: write 'i,j,k: x,y,z' (three whole indices, three finite numbers)")
         if not all(0 <= a <= n for a, n in zip(ijk, shape)):
-            raise GeometryError(f"{where}: index out of the lattice; valid: 0..{shape[0]}, 0..{shape[1]}, 0..{shape[2]}")
+            raise GeometryError(f"{where}: index out of the lattice; "
+                                f"valid: 0..{shape[0]}, 0..{shape[1]}, 0..{shape[2]}")
         out[ijk] = pos
     return out
 
 
+def parse_regions(text: str, key: str, n_vertices: int) -> list[tuple[int, float]]:
+    """deform.fixed / deform.handles: 'vertex:radius; ...' -> [(vertex, radius)]; errors name the
+    key and the entry, and say what is valid."""
+    out = []
+    for k, entry in enumerate(e.strip() for e in text.split(";")):
+        if not entry:
+            continue
+        where = f"{key} entry {k + 1} ({_short(entry)})"
+        vertex, colon, radius = entry.partition(":")
+        try:
+            v, r = int(vertex), float(radius)
+        except ValueError:
+            raise GeometryError(f"{where}: write 'vertex:radius' (a vertex index, then a radius as a fraction of "
+                                "the mesh's longest side)") from None
+        if not colon or not 0 <= v < n_vertices:
+            raise GeometryError(f"{where}: the vertex must be one of the mesh's, valid: 0..{n_vertices - 1}")
+        if not 0.0 <= r <= 1.0:
+            raise GeometryError(f"{where}: the radius must be in 0..1 (a fraction of the mesh's longest side)")
+        out.append((v, r))
+    return out
+
+
+def _has_regions(text: str) -> bool:
+    """Whether a region setting has an entry (the rule parse_regions skips empty ones by)."""
+    return any(e.strip() for e in text.split(";"))
+
+
 def _key(p: DeformParams) -> tuple:
-    return (p.method, p.mesh, p.preset, p.amount, tuple(p.lattice), p.moved, tuple(p.handle), p.weights)
+    return (p.method, p.mesh, p.preset, p.amount, tuple(p.lattice), p.moved, tuple(p.handle), p.weights, p.fixed,
+            p.handles)
 
 
 class DeformScene(Scene):
@@ -127,6 +180,9 @@ class DeformScene(Scene):
         "arap-bend": {"deform": {"method": "arap", "mesh": BAR, "preset": "bend"}},
         "arap-twist": {"deform": {"method": "arap", "mesh": BAR, "preset": "twist"}},
         "arap-lift": {"deform": {"method": "arap", "mesh": BAR, "preset": "lift"}},
+        # regions picked on spot: the four hooves fixed, the snout the handle, turned aside
+        "arap-regions": {"deform": {"method": "arap", "mesh": "spot", "preset": "lift",
+                                    "fixed": "577:0.1; 572:0.1; 289:0.1; 284:0.1", "handles": "1453:0.2"}},
     }
 
     def build(self, p: DeformParams) -> SceneGeometry:
@@ -162,20 +218,24 @@ class DeformScene(Scene):
     def _arap(self, p: DeformParams, mesh: TriMesh, name: str, stamp: float) -> SceneGeometry:
         if p.preset not in ARAP_PRESETS:
             raise GeometryError(f"deform.preset={p.preset}: for method=arap, valid: {', '.join(ARAP_PRESETS)}")
-        fixed, handles, targets = arap_preset(p.preset, mesh, ARAP_PRESETS[p.preset].amount * p.amount)
+        solver = _solver(name, stamp, p.weights, p.fixed, p.handles)
+        fixed, handles = solver.fixed, solver.handles
+        _, _, targets = arap_preset(p.preset, mesh, ARAP_PRESETS[p.preset].amount * p.amount, fixed, handles)
         targets = targets + np.asarray(p.handle)
-        solver = _solver(name, stamp, p.preset, p.weights)
         # from the solver's own start every time, never the last drag's result: the picture
         # depends on the settings alone (a saved settings file renders it again)
         result = solver.solve(targets, p.iterations)
         positions = result.positions
         _remember_handles(p, targets.mean(axis=0)[None])
+        picked = _has_regions(p.fixed) or _has_regions(p.handles)
         info = {"mesh V / F": f"{mesh.n_vertices:,} / {mesh.n_faces:,}",
-                "fixed / handle vertices": f"{len(fixed):,} / {len(handles):,}",
+                "fixed / handle vertices": f"{len(fixed):,} / {len(handles):,}"
+                + (" (picked regions)" if picked else " (the preset's ends)"),
                 "energy (last iteration)": f"{result.energies[-1]:.4g}"}
         info.update(edge_stretch(mesh, positions, solver.laplacian_editing(targets)))  # the same factorization
         g = SceneGeometry(positions, vertex_normals(positions, mesh.faces), [Draw("triangles", mesh.faces)],
-                          info=info, source=Source(TriMesh(positions, mesh.faces), name=f"{p.mesh}-arap-{p.preset}"))
+                          info=info, source=Source(TriMesh(positions, mesh.faces), name=f"{p.mesh}-arap-{p.preset}",
+                                                   fields=_pick_fields(mesh.faces)))
         g.lines += [Lines(positions[fixed], "points", FIXED_COLOR, 4.0, label="fixed vertices"),
                     Lines(positions[handles], "points", HANDLE_COLOR, 4.0, label="handle vertices (drag them)")]
         if len(result.energies) > 1:
@@ -184,6 +244,26 @@ class DeformScene(Scene):
                             (Series("energy", tuple(float(v) for v in e), HANDLE_COLOR),))
         g.frame = np.concatenate([mesh.positions, positions])
         return g
+
+    @staticmethod
+    def picked(p: DeformParams, fields: dict) -> DeformParams:
+        """A click on the mesh adds a region of `deform.radius` around the picked vertex to the
+        fixed or the handle regions, as `deform.pick` says."""
+        vertex = fields.get("vertex")
+        if p.method != "arap" or p.pick == "none" or vertex is None:
+            return p
+        entry = f"{int(vertex)}:{p.radius:g}"
+        key = "fixed" if p.pick == "fixed" else "handles"
+        old = getattr(p, key).strip().rstrip(";").strip()
+        return dataclasses.replace(p, **{key: f"{old}; {entry}" if old else entry})
+
+    @staticmethod
+    def buttons(p: DeformParams) -> tuple[str, ...]:
+        return (CLEAR,) if p.method == "arap" and (p.fixed or p.handles) else ()
+
+    @staticmethod
+    def press(p: DeformParams, button: str) -> DeformParams:
+        return dataclasses.replace(p, fixed="", handles="") if button == CLEAR else p
 
     @staticmethod
     def handles3d(p: DeformParams) -> np.ndarray:
@@ -205,13 +285,55 @@ class DeformScene(Scene):
         return dataclasses.replace(p, moved=text)
 
 
-@lru_cache(maxsize=4)
-def _solver(name: str, stamp: float, preset: str, weights: str) -> ArapSolver:
-    """The factorization for a mesh and handle set (the preset's regions, which its amount does not
-    change: only where the handle goes), kept across drags and the amount slider."""
+def _pick_fields(faces: np.ndarray):
+    """Source.fields for picking: the vertex a click names (a face's first corner when the
+    panel picks faces), which `picked` grows a region around."""
+    def fields(kind: str, index: int) -> dict:
+        if kind == "vertex":
+            return {"vertex": int(index)}
+        if kind == "face" and 0 <= index < len(faces):
+            return {"vertex": int(faces[index][0])}
+        return {}
+    return fields
+
+
+@lru_cache(maxsize=2)
+def _operators(name: str, stamp: float, weights: str) -> tuple[ArapSolver, object]:
+    """The solver of the preset's end regions (the same for every preset: only where the handle
+    goes differs) and the mesh's edge graph; its operators (weights, Laplacian) serve every
+    other handle set."""
     mesh = rest_mesh(name, stamp)
-    fixed, handles, _ = arap_preset(preset, mesh)
-    return ArapSolver(mesh, fixed, handles, weights)
+    fixed, handles, _ = arap_preset("lift", mesh)
+    return ArapSolver(mesh, fixed, handles, weights), edge_graph(mesh)
+
+
+def user_region(mesh: TriMesh, text: str, key: str, graph) -> np.ndarray | None:
+    """The vertices of the regions in setting `key` (None when it is empty: the preset's end)."""
+    entries = parse_regions(text, key, mesh.n_vertices)
+    if not entries:
+        return None
+    long_side = float(np.ptp(mesh.positions, axis=0).max())
+    return region(mesh, [v for v, _ in entries], [r * long_side for _, r in entries], graph)
+
+
+@lru_cache(maxsize=8)
+def _solver(name: str, stamp: float, weights: str, fixed_text: str = "", handles_text: str = "") -> ArapSolver:
+    """The factorization for a mesh and handle set (the preset's end regions, which its amount
+    does not change, or the picked ones), kept across drags and the amount slider; a new handle
+    set re-factorizes with the mesh's operators kept (`with_constraints`)."""
+    mesh = rest_mesh(name, stamp)
+    base, graph = _operators(name, stamp, weights)
+    if not _has_regions(fixed_text) and not _has_regions(handles_text):
+        return base
+    fixed = user_region(mesh, fixed_text, "deform.fixed", graph)
+    handles = user_region(mesh, handles_text, "deform.handles", graph)
+    fixed = base.fixed if fixed is None else fixed
+    handles = base.handles if handles is None else handles
+    fixed = np.setdiff1d(fixed, handles)  # a vertex in both moves: the later, finer intent
+    try:
+        return base.with_constraints(fixed, handles)
+    except GeometryError as exc:  # an unconstrained part: say which settings made the sets
+        raise GeometryError(f"deform.fixed / deform.handles: {exc}") from None
 
 
 def lattice_lines(control: np.ndarray) -> list[Lines]:
