@@ -7,6 +7,12 @@ skimage. Every row of a table is interleaved with the others (round robin), so a
 shared machine falls on both sides of a ratio alike; medians of --repeat rounds.
 
     .venv/bin/python benchmarks/implicit.py [--repeat 7] [--example csg-classic]
+    .venv/bin/python benchmarks/implicit.py --raymarch [--repeat 7]
+
+--raymarch times a sphere-traced frame at 1280×720 instead (offscreen, the window's renderer, a
+frame including the read-back) for csg-classic and blend, with shadows and ambient occlusion off
+and on, single-sampled (the window's pass while the view moves, at full size) and 4× MSAA (the
+still image and the goldens' setting).
 Ratios are the point, not the absolute numbers: the CPU is printed with them.
 """
 
@@ -24,6 +30,7 @@ from timing import interleaved_ms  # noqa: E402
 
 from geometry.implicit import (EXAMPLES, example, grid_points, marching_cubes, padded_bounds,  # noqa: E402
                                polygonize, sample_grid)
+from geometry.implicit.dual_contouring import dual_contour  # noqa: E402
 
 
 def grid_of(node, resolution):
@@ -31,11 +38,44 @@ def grid_of(node, resolution):
     return grid_points(lo, hi, resolution)
 
 
+def raymarch(repeat: int) -> None:
+    from viewer.offscreen import OffscreenRenderer
+    from viewer.scenes.implicit import ImplicitParams
+    from viewer.settings import Settings
+
+    off = OffscreenRenderer()
+    lighting = {"plain": {"shadows": 0.0, "ao": 0}, "shadows + AO": {}}  # {}: the defaults
+    has = {f for f in ImplicitParams.__dataclass_fields__}
+    rows, meshes = {}, []
+    for name in ("csg-classic", "blend"):
+        for light, values in lighting.items():
+            for samples in (0, 4):
+                s = Settings.default("implicit").with_values("implicit", example=name,
+                                                            **{k: v for k, v in values.items() if k in has})
+                s = s.with_values("render", width=1280, height=720, samples=samples)
+                mesh = off.build(s)
+                meshes.append(mesh)
+                rows[f"{name}, {light}, {'MSAA 4' if samples else 'no MSAA'}"] = (
+                    lambda m=mesh, s=s: off.draw(m, s))
+    times = interleaved_ms(rows, repeat, warmup=2)
+    print(f"CPU: {cpu_name()}; GL: {off.ctx.info['GL_RENDERER']}; 1280x720, median of {repeat} interleaved rounds\n")
+    print("| frame | ms | fps |")
+    print("|---|---|---|")
+    for label, ms in times.items():
+        print(f"| {label} | {ms:.1f} | {1000 / ms:.1f} |")
+    for mesh in meshes:
+        mesh.release()
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=7)
     ap.add_argument("--example", default="csg-classic", choices=EXAMPLES)
+    ap.add_argument("--raymarch", action="store_true", help="time raymarched frames at 1280x720 instead")
     args = ap.parse_args()
+    if args.raymarch:
+        raymarch(args.repeat)
+        return
     node = example(args.example)
     print(f"CPU: {cpu_name()}; {args.example}; median of {args.repeat} interleaved rounds\n")
 
@@ -54,6 +94,7 @@ def main() -> None:
     except ImportError:
         print("scikit-image is not installed: no peer rows (pip install scikit-image)\n")
     rows["tessera polygonize 128³ (evaluation + marching)"] = lambda: polygonize(node, 128)
+    rows["tessera dual contouring 128³ (evaluation + QEF)"] = lambda: dual_contour(node, 128)
     times = interleaved_ms(rows, args.repeat)
 
     ours = marching_cubes(f, h, origin)

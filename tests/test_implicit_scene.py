@@ -73,3 +73,13 @@ def test_a_tree_given_as_json_is_the_same_surface_as_the_example():
 def test_bad_trees_say_what_is_wrong(tree, words):
     with pytest.raises(GeometryError, match=words):
         ImplicitScene().build(dataclasses.replace(ImplicitParams(), tree=tree))
+
+
+def test_dual_contouring_covers_the_traced_pixels_too(offscreen):
+    """implicit.mesher=dual-contouring: the same silhouette as sphere tracing, within 3 % at 64³
+    (marching needs 128³ for that), and the scene says which mesher made the mesh."""
+    traced = _coverage(offscreen, example="csg-classic", view="raymarch")
+    contoured = _coverage(offscreen, example="csg-classic", view="mesh", mesher="dual-contouring", resolution=64)
+    assert (traced ^ contoured).sum() / traced.sum() < 0.03
+    g = ImplicitScene().build(dataclasses.replace(ImplicitParams(), view="mesh", mesher="dual-contouring", resolution=24))
+    assert g.info["mesher"].startswith("dual contouring") and g.info["χ, genus"] == "-8, 5"

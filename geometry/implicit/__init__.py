@@ -6,9 +6,11 @@
     bounding        a box holding a tree's inside
     grid            the sampling grid around a tree and f on it
     tree            to_dict / from_dict: a tree as JSON-able data, errors naming the path
+    edit            the tree editor's edits on that data: wrap, add, remove, move, set a field
     examples        presets: csg-classic, blend, torus, quartic, ...
     marching_cubes  marching tetrahedra on a grid (Lorensen & Cline 1987, Kuhn's 6 tetrahedra
                     per cube): watertight, manifold, outward; polygonize(node, resolution)
+    dual_contouring one QEF vertex a cell (Ju et al. 2002): sharp CSG edges and corners kept
     slices          f on a plane for the level-set view and its zero contour (marching squares)
 
 The GLSL twin of every primitive and operator is in viewer/implicit_glsl.py.

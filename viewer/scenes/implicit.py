@@ -1,11 +1,14 @@
 """The `implicit` scene: surfaces as f(x, y, z) = 0 (geometry/implicit/). One CSG tree of signed
 distance primitives, smooth blends and transforms serves three views: `raymarch` sphere-traces
 the exact surface in a fragment shader generated from the tree (viewer/implicit_glsl.py,
-shaders/raymarch.glsl); `mesh` polygonizes it by marching tetrahedra on a resolution³ grid; and
+shaders/raymarch.glsl); `mesh` polygonizes it on a resolution³ grid, by marching tetrahedra or by
+dual contouring (`implicit.mesher`, which keeps the sharp CSG edges); and
 `slice` shows f on a plane through the grid as a colormap with its zero contour, the level set.
 
 A tree is an example (`implicit.example`) or any tree as JSON (`implicit.tree`, the form of
-geometry.implicit.to_dict), so an edited tree is a setting like any other.
+geometry.implicit.to_dict), so an edited tree is a setting like any other: the panel's tree
+editor (viewer/implicit_panel.py) writes it. The raymarch view adds soft shadows and ambient
+occlusion (`implicit.shadows`, `implicit.ao`) and antialiases its silhouettes on MSAA targets.
 """
 
 from __future__ import annotations
@@ -17,7 +20,8 @@ from functools import lru_cache
 import numpy as np
 
 from geometry.errors import GeometryError
-from geometry.implicit import EXAMPLES, example, from_dict, lipschitz, polygonize, to_dict
+from geometry.implicit import EXAMPLES, Box, Translate, Union, example, from_dict, lipschitz, polygonize, to_dict
+from geometry.implicit.dual_contouring import dual_contour
 from geometry.implicit.examples import PARAMS
 from geometry.implicit.grid import padded_bounds
 from geometry.implicit.slices import PLANES, slice_values, zero_contour
@@ -30,6 +34,7 @@ from viewer.scenes.base import Draw, Lines, Raymarch, Scene, SceneGeometry, Sour
 from viewer.scenes.shading import triangle_list_geometry
 
 VIEWS = ("raymarch", "mesh", "slice")
+MESHERS = ("tetrahedra", "dual-contouring")
 BLENDED = tuple(name for name, values in PARAMS.items() if "blend" in values)
 CONTOUR = (0.05, 0.05, 0.05)
 SLICE_MAP = "coolwarm"  # diverging: inside (f < 0) blue, outside red
@@ -46,6 +51,10 @@ class ImplicitParams:
     tree: str = param("", help="A CSG tree as JSON (geometry.implicit.to_dict's form) instead of the example")
     view: str = param("raymarch", choices=VIEWS,
                       help="Sphere tracing in the fragment shader, marching tetrahedra, or f on a plane")
+    mesher: str = param("tetrahedra", choices=MESHERS,
+                        help="Mesh: marching tetrahedra (smooth, cuts sharp edges) or dual contouring (Ju et al. "
+                             "2002: one vertex a cell where the surface's planes meet, sharp CSG edges kept)",
+                        visible_when={"view": "mesh"})
     resolution: int = param(64, min=8, max=256, step=1, help="Mesh and slice: grid samples along the longest side",
                             visible_when={"view": ("mesh", "slice")})
     slice_plane: str = param("z", choices=tuple(PLANES), label="slice plane", help="Slice: the plane's normal axis",
@@ -54,6 +63,13 @@ class ImplicitParams:
                                 help="Slice: where the plane cuts its axis", visible_when={"view": "slice"})
     steps: int = param(160, min=8, max=1024, step=8, help="Raymarch: march steps per pixel at most",
                        visible_when={"view": "raymarch"})
+    shadows: float = param(8.0, min=0.0, max=64.0, step=0.5,
+                           help="Raymarch: soft shadows of the key light, their sharpness k (Quilez's penumbra "
+                                "estimate k·d/t: larger is harder); 0 turns them off",
+                           visible_when={"view": "raymarch"})
+    ao: int = param(5, min=0, max=16, step=1, label="ambient occlusion",
+                    help="Raymarch: ambient occlusion, samples of f along the normal; 0 turns it off",
+                    visible_when={"view": "raymarch"})
 
 
 def tree_of(p: ImplicitParams):
@@ -71,9 +87,15 @@ def tree_of(p: ImplicitParams):
     return example(p.example, **({"blend": p.blend} if p.example in BLENDED else {}))
 
 
+# the classic CSG standing on a slab: its shadow and the crease at its foot (the lighting's presets)
+ON_GROUND = json.dumps(to_dict(Union((example("csg-classic"),
+                                      Translate(Box((2.2, 2.2, 0.05)), (0.0, 0.0, -1.05))))))
+
+
 @lru_cache(maxsize=8)
-def _mesh(tree_json: str, resolution: int) -> TriMesh:
-    return polygonize(from_dict(json.loads(tree_json)), resolution)
+def _mesh(tree_json: str, resolution: int, mesher: str = "tetrahedra") -> TriMesh:
+    node = from_dict(json.loads(tree_json))
+    return dual_contour(node, resolution) if mesher == "dual-contouring" else polygonize(node, resolution)
 
 
 class ImplicitScene(Scene):
@@ -83,11 +105,13 @@ class ImplicitScene(Scene):
     presets = {
         "csg-classic": {},
         "csg-classic-mesh": {"implicit": {"view": "mesh"}},
+        "csg-dual-contouring": {"implicit": {"view": "mesh", "mesher": "dual-contouring", "resolution": 24}},
         "csg-slice": {"implicit": {"view": "slice", "resolution": 160}},
         "blend": {"implicit": {"example": "blend", "blend": 0.3}},
         "blend-mesh": {"implicit": {"example": "blend", "blend": 0.3, "view": "mesh"}},
         "torus-mesh": {"implicit": {"example": "torus", "view": "mesh"}},
         "quartic": {"implicit": {"example": "quartic"}},
+        "on-ground": {"implicit": {"tree": ON_GROUND}, "camera": {"elevation": 35.0}},
     }
 
     def build(self, p: ImplicitParams) -> SceneGeometry:
@@ -98,8 +122,8 @@ class ImplicitScene(Scene):
                 "a true distance": "yes (1-Lipschitz)" if lipschitz(node) is not None else
                 "no: an algebraic surface; sphere tracing takes shorter steps"}
         if p.view == "mesh":
-            mesh = _mesh(key, p.resolution)
-            info.update(_mesh_info(mesh, p.resolution))
+            mesh = _mesh(key, p.resolution, p.mesher)
+            info.update(_mesh_info(mesh, p.resolution, p.mesher))
             g = triangle_list_geometry(mesh.positions, mesh.faces, "vertex", "area", info=info,
                                        name=f"implicit-{p.example}")
             g.frame = np.array([lo, hi])  # as the raymarched view: switching views keeps the camera
@@ -110,9 +134,13 @@ class ImplicitScene(Scene):
         g = SceneGeometry(np.zeros((0, 3)), np.zeros((0, 3)), [], info=info,
                           frame=np.array([lo, hi]),
                           source=Source(lambda: _mesh(key, 96), name=f"implicit-{p.example}", drawn=False))
-        g.raymarch = Raymarch(SDF_PRELUDE + glsl_sdf(node), lo, hi, p.steps, step=step)
+        g.raymarch = Raymarch(SDF_PRELUDE + glsl_sdf(node), lo, hi, p.steps, step=step, shadows=p.shadows,
+                                 ao=p.ao)
         info["raymarch"] = f"sphere tracing, at most {p.steps} steps a pixel" + ("" if step == 1 else
                                                                                  f", steps of {step:g} f")
+        lighting = ([f"soft shadows (k = {p.shadows:g})"] if p.shadows > 0 else []) + (
+            [f"ambient occlusion ({p.ao} samples)"] if p.ao > 0 else [])
+        info["lighting"] = ", ".join(lighting) or "direct only (no shadows, no occlusion)"
         return g
 
     @staticmethod
@@ -142,9 +170,11 @@ class ImplicitScene(Scene):
         return g
 
 
-def _mesh_info(mesh: TriMesh, resolution: int) -> dict[str, str]:
+def _mesh_info(mesh: TriMesh, resolution: int, mesher: str) -> dict[str, str]:
     stats = mesh_stats(mesh)
-    return {"marching": f"tetrahedra (6 a cube, no ambiguous case) on a {resolution}³ grid",
+    how = ("dual contouring (a QEF vertex a cell, sharp edges kept)" if mesher == "dual-contouring" else
+           "marching tetrahedra (6 a cube, no ambiguous case)")
+    return {"mesher": f"{how} on a {resolution}³ grid",
             "V / F": f"{mesh.n_vertices:,} / {mesh.n_faces:,}",
             "χ, genus": f"{stats.euler_characteristic}, {stats.genus}",
             "volume": f"{mesh.signed_volume():.4g}"}
