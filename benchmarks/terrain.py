@@ -16,7 +16,12 @@ Part 2, fBm of 6 octaves of 2-D gradient noise (lacunarity 2, gain 0.5) on a 513
 Peers run in a child process of --peer-python (default: this python); n/a where not installed.
 Target: tessera faster than the fastest peer.
 
-    .venv/bin/python benchmarks/terrain.py [--repeat 7] [--peer-python /path/to/python]
+Part 4 (--gpu-only runs it alone), a 1025^2 terrain (size 10) orbiting, offscreen 1280x720
+single-sampled (the window's moving frames): terrain.evaluation=cpu against =gpu at several
+levels of detail (terrain.lod_pixels; 0 = every grid cell), the camera turned 2 degrees a frame,
+each frame timed to a glFinish; the configurations interleaved over --rounds, best median kept.
+
+    .venv/bin/python benchmarks/terrain.py [--repeat 7] [--peer-python /path/to/python] [--gpu-only]
 """
 
 from __future__ import annotations
@@ -32,6 +37,7 @@ import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from connectivity import cpu_name  # noqa: E402
 from timing import median_ms  # noqa: E402
 TARGET_MS = 33.0
 PEER_N = 513
@@ -155,7 +161,15 @@ def main(argv=None):
     ap.add_argument("--sizes", type=int, nargs="+", default=[8, 9, 10], help="size exponents n (grid 2^n + 1)")
     ap.add_argument("--peer-python", default=sys.executable, help="python with noise, pyfastnoiselite, opensimplex")
     ap.add_argument("--peer-worker", type=int, default=None, help=argparse.SUPPRESS)
+    ap.add_argument("--gpu-only", action="store_true", help="only part 4: CPU against GPU evaluation frames")
+    ap.add_argument("--rounds", type=int, default=3, help="part 4: interleaved rounds (best median kept)")
+    ap.add_argument("--frames", type=int, default=15, help="part 4: frames per configuration and round")
     args = ap.parse_args(argv)
+    if args.gpu_only:
+        sys.path.insert(0, str(REPO))
+        for row in bench_gpu(args.rounds, args.frames):
+            print(row)
+        return 0
 
     if args.peer_worker is not None:
         print(json.dumps(peer_worker(args.peer_worker, args.repeat)))
@@ -191,7 +205,61 @@ def main(argv=None):
     print("  colors) + upload (VBO, IBO), and one 1280x720 single-sampled frame of it on this GL")
     for row in bench_scene(args.repeat):
         print("  " + row)
+    print()
+    for row in bench_gpu(args.rounds, args.frames):
+        print(row)
     return 0
+
+
+def bench_gpu(rounds: int, frames: int, size: int = 10, lods=(0.0, 2.0, 4.0, 8.0)):
+    """Part 4: frame times of the CPU and GPU paths on the same terrain and orbit."""
+    import os
+
+    from viewer import orbit
+    from viewer.gpu import GpuMesh
+    from viewer.offscreen import OffscreenRenderer
+    from viewer.scenes.terrain import TerrainScene
+    from viewer.settings import Settings
+
+    r = OffscreenRenderer()
+    base = Settings.default("terrain").with_values("terrain", size=size).with_values("camera", elevation=35.0)
+    base = base.with_values("render", width=1280, height=720, samples=0)
+    configs = [("cpu", None)] + [("gpu", lod) for lod in lods]
+    meshes, builds = {}, {}
+    for ev, lod in configs:
+        s = base.with_values("terrain", evaluation=ev, **({} if lod is None else {"lod_pixels": lod}))
+        t0 = time.perf_counter()
+        meshes[ev, lod] = (s, GpuMesh(r.ctx, TerrainScene().build(s.params)))
+        r.ctx.finish()
+        builds[ev, lod] = 1e3 * (time.perf_counter() - t0)
+    target = r.target((1280, 720), 0)
+    best: dict = {}
+    for _ in range(rounds):
+        for key in configs:  # interleaved: the machine's load shifts between rounds
+            s, mesh = meshes[key]
+            cam = s.camera
+            times = []
+            for k in range(frames + 2):
+                cam = orbit.orbit(cam, 2.0, 0.0)
+                target.fbo.use()
+                r.ctx.finish()
+                t = time.perf_counter()
+                r.renderer.draw(mesh, s.display, cam, (0, 0, 1280, 720))
+                r.ctx.finish()
+                if k >= 2:  # the first frames compile and warm up
+                    times.append(1e3 * (time.perf_counter() - t))
+            best[key] = min(best.get(key, np.inf), float(np.median(times)))
+    cpu = best["cpu", None]
+    yield (f"Part 4: {2**size + 1}^2 terrain orbiting, 1280x720 single-sampled, {r.ctx.info['GL_RENDERER']}, "
+           f"{cpu_name()} ({os.cpu_count()} cores); median of {frames} frames, best of {rounds} interleaved rounds")
+    yield f"  {'evaluation':<24}{'build ms':>10}{'frame ms':>10}{'vs cpu':>9}"
+    for key in configs:
+        ev, lod = key
+        name = "cpu" if lod is None else f"gpu, lod_pixels={lod:g}"
+        yield f"  {name:<24}{builds[key]:>10.0f}{best[key]:>10.1f}{cpu / best[key]:>8.2f}x"
+    for _, mesh in meshes.values():
+        mesh.release()
+    r.release()
 
 
 def bench_scene(repeat: int):

@@ -82,3 +82,40 @@ def test_the_preview_colours_differ_from_its_own_coarse_slopes():
 def test_small_grids_are_their_own_preview():
     p = dataclasses.replace(Settings.default("terrain").params, size=7)
     assert TerrainScene.preview(p) is p
+
+
+@pytest.mark.parametrize("algorithm", ["diamond-square", "square-square", "fbm", "ridged"])
+def test_two_tiles_share_their_edge_bit_for_bit(algorithm):
+    """External consistency (Fournier, Fussell & Carpenter 1982): tile (1, 0), generated on its own,
+    meets tile (0, 0) with the same heights and, through the apron, the same normals."""
+    p = Settings.default("terrain").with_values("terrain", algorithm=algorithm, tiles=2, size=5).params
+    g = TerrainScene().build(p)
+    n = 33
+    left, right = g.positions[: n * n].reshape(n, n, 3), g.positions[n * n: 2 * n * n].reshape(n, n, 3)
+    assert np.array_equal(left[:, -1], right[:, 0])  # x = 0, every y: the same points
+    normals_left, normals_right = g.normals[: n * n].reshape(n, n, 3), g.normals[n * n: 2 * n * n].reshape(n, n, 3)
+    np.testing.assert_allclose(normals_left[:, -1], normals_right[:, 0], atol=1e-6)
+    assert g.info["external consistency"] == "shared edge: max |Δh| = 0"
+    assert right[0, 0, 0] == 0.0 and right[0, -1, 0] == pytest.approx(2.0)  # beside, not on top
+    # one peak for both: the highest point of the pair, not of each tile, is at `height`
+    assert np.abs(g.positions[: 2 * n * n, 2]).max() == pytest.approx(p.height, rel=1e-6)
+
+
+def test_the_stats_measure_internal_consistency():
+    """Diamond-square keeps its samples when the grid is refined; square-square moves them."""
+    stats = {a: TerrainScene().build(Settings.default("terrain").with_values("terrain", algorithm=a, tiles=2,
+                                                                            size=6).params).info
+             for a in ("diamond-square", "square-square")}
+    assert stats["diamond-square"]["internal consistency"].endswith("max |Δh| = 0 % of the range")
+    moved = stats["square-square"]["internal consistency"]
+    assert "max |Δh| = 0 %" not in moved and "mean" in moved
+
+
+def test_scaling_each_tile_by_its_own_peak_would_break_the_seam():
+    """Why one peak for both: the raw tiles meet exactly, but each divided by its own peak does not."""
+    from geometry import terrain
+
+    a = terrain.generate("fbm", 5, H=0.7, seed=1, tile=(0, 0))
+    b = terrain.generate("fbm", 5, H=0.7, seed=1, tile=(1, 0))
+    assert np.array_equal(a[:, -1], b[:, 0])
+    assert not np.array_equal(a[:, -1] / np.abs(a).max(), b[:, 0] / np.abs(b).max())

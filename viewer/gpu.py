@@ -84,6 +84,7 @@ class GpuMesh:
         self.color_by = geometry.color_by
         self.cull, self.tree, self.raymarch = geometry.cull, geometry.tree, geometry.raymarch
         self._runs: list[DrawRange] | None = None  # this frame's culled ranges (set_view), None: all
+        self._view_proj = (np.eye(4, dtype=np.float32),) * 2  # this frame's matrices (set_view)
         self._elements = None
         self._quantities: dict = {}
         self._quantity_names: tuple[str, ...] | None = None
@@ -99,6 +100,11 @@ class GpuMesh:
         if self.patches is not None:
             control = np.asarray(self.patches.control, dtype=np.float32).reshape(-1, 3)
             self.patch_vbo = ctx.buffer(control.tobytes())
+        self.terrain = None  # a heightfield the tessellation shaders evaluate (viewer/terrain_gpu.py)
+        if geometry.terrain is not None:
+            from viewer.terrain_gpu import TerrainBuffers
+
+            self.terrain = TerrainBuffers(ctx, geometry.terrain)
         self.lines = [(line, ctx.buffer(line.positions.astype(np.float32).tobytes()))
                       for line in geometry.lines if len(line.positions)]
         self.curves = [(curve, self._curve_block(curve)) for curve in geometry.curves]
@@ -161,6 +167,7 @@ class GpuMesh:
         draws that follow render only the runs of triangles it keeps, and the stats say how many
         nodes it drew and culled. `cull=False` (the pick pass) draws everything."""
         self._runs = None
+        self._view_proj = (view, proj)  # the GPU terrain's pick pass tessellates as the picture does
         if self.instanced is not None:
             self.instanced.set_view(view, proj, cull)
             self.stats.update(self.instanced.stats)
@@ -194,13 +201,20 @@ class GpuMesh:
         if self.instanced is not None:  # each instance carries the number of its first face
             self._draw_instanced(program)
             return
+        first = 0
+        if self.terrain is not None:
+            # only the pick pass calls this here (face quantities need evaluation=cpu): the terrain
+            # writes the CPU mesh's face under each pixel itself, the water is numbered after them
+            self.terrain.draw_pick(*self._view_proj, self.ctx.viewport)
+            first = self.terrain.terrain.max_triangles
+            if not self.ranges:
+                return
         vao = self.vao(program)
         if self._runs is not None:  # runs of one triangle list: a run starts at its own triangle
             for r in self._runs:
                 first_triangle.value = (r.first - self.ranges[0].first) // 3
                 vao.render(r.mode, vertices=r.count, first=r.first)
             return
-        first = 0
         for r in self.ranges:
             first_triangle.value = first
             vao.render(r.mode, vertices=r.count, first=r.first)
@@ -236,6 +250,15 @@ class GpuMesh:
 
     def elements(self):
         """The picking tables of this mesh's Source (made on the first pick), or None."""
+        if self.terrain is not None and self._elements is None and self.source is not None:
+            from viewer.scenes.base import Draw
+            from viewer.selection import Elements
+
+            # the pick pass numbers the CPU mesh's faces, then the water (vertices past the mesh's)
+            n = 2**self.terrain.terrain.size_exp + 1
+            faces = self.source.get_mesh().faces
+            self._elements = Elements(self.source, [Draw("triangles", faces)]
+                                      + [Draw(d.mode, d.indices + n * n) for d in self.draws])
         if self._elements is None and self.source is not None and self.source.drawn and self.ranges:
             from viewer.selection import Elements  # the inspector's tables: only for meshes picked
 
@@ -273,10 +296,12 @@ class GpuMesh:
             from viewer.coloring import quantity_colors, texture_rows
             from viewer.errors import SettingsError
 
-            elements = self.elements()
+            elements = self.elements() if self.terrain is None else None
             if elements is None:
-                why = "its patches are evaluated on the GPU (evaluation=cpu draws a mesh)" if self.patches is not None \
-                    else "it draws no mesh of its own"
+                why = "it draws no mesh of its own"
+                if self.patches is not None or self.terrain is not None:
+                    what = "patches" if self.patches is not None else "heights"
+                    why = f"its {what} are evaluated on the GPU (evaluation=cpu draws a mesh)"
                 raise SettingsError(f"display.quantity={display.quantity}: nothing to colour in this view, {why}; "
                                     "use display.quantity=none")
             location, colors, legend = quantity_colors(elements, self.source, self.n_drawn_vertices, display)
@@ -307,6 +332,8 @@ class GpuMesh:
         self._quantities = {}
         if self.instanced is not None:
             self.instanced.release()
+        if self.terrain is not None:
+            self.terrain.release()
         for buf in [self.vbo, self.ibo, self.patch_vbo, *(b for _, b in self.lines), *(b for _, b in self.curves)]:
             if buf is not None:
                 buf.release()
@@ -327,6 +354,8 @@ def drawn_stats(mesh: GpuMesh) -> dict:
             vertices += 2 * n * per_patch
             per_draw = max(1, min(n, TESS_VERTEX_BUDGET // per_patch))
             draws += 2 * -(-n // per_draw)
+    if mesh.terrain is not None:  # patch corners; the tessellator makes the rest, by distance
+        vertices, draws = vertices + len(mesh.terrain.corners), draws + mesh.terrain.n_draws
     for line, _ in mesh.lines:
         vertices, draws = vertices + len(line.positions), draws + 1
     for curve, _ in mesh.curves:

@@ -47,13 +47,14 @@ class Picker:
         ctx.depth_func = "<"
         fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
         view, proj = self.renderer.matrices(mesh, display, cam, (0, 0, w, h))
-        if mesh.ranges:
+        triangles = _numbered(mesh)
+        if triangles:
             prog = self.renderer.program("pick.glsl", **({"INSTANCED": 1} if mesh.instanced is not None else {}))
         else:  # GPU patches: the patch and its (u, v), tessellated as the picture is
             prog = self.renderer.program("patch.glsl", PATCH_STAGES, PICK=1)
         prog["u_view"].write(view.astype(np.float32).tobytes())
         prog["u_proj"].write(proj.astype(np.float32).tobytes())
-        if mesh.ranges:
+        if triangles:
             mesh.set_view(view, proj)  # culled as the picture is: what the cull skips is off screen
             mesh.draw_numbered(prog, prog["u_first_triangle"] if "u_first_triangle" in prog else None)
         else:
@@ -88,7 +89,7 @@ class Picker:
         if drawn <= 0:
             return None
         values = np.frombuffer(fbo.read((int(x), gl_y, 1, 1), components=4, attachment=1, dtype="f4"), np.float32)
-        return int(drawn) - 1, (values[:3] if mesh.ranges else values[:2]).astype(np.float64)
+        return int(drawn) - 1, (values[:3] if _numbered(mesh) else values[:2]).astype(np.float64)
 
     def release(self) -> None:
         if self._fbo is not None:
@@ -101,8 +102,14 @@ class Picker:
 PATCH_STAGES = ("vertex_shader", "tess_control_shader", "tess_evaluation_shader", "fragment_shader")
 
 
+def _numbered(mesh: GpuMesh) -> bool:
+    """Its pick pass numbers triangles (index ranges, or the GPU terrain's tessellated cells, which
+    it reports as the CPU mesh's faces), rather than GPU patches and their (u, v)."""
+    return bool(mesh.ranges) or mesh.terrain is not None
+
+
 def pickable(mesh: GpuMesh) -> bool:
-    return not mesh.view_2d and bool(mesh.ranges or mesh.patches is not None)
+    return not mesh.view_2d and (_numbered(mesh) or mesh.patches is not None)
 
 
 def element_at(mesh: GpuMesh, hit, kind: str):
@@ -110,7 +117,7 @@ def element_at(mesh: GpuMesh, hit, kind: str):
     and its (u, v) (selection.PatchPick); None for what is not the mesh's (the water)."""
     if hit is None:
         return None
-    if not mesh.ranges:
+    if not _numbered(mesh):
         return patch_pick(mesh.patches.control, *hit)
     elements = mesh.elements()
     return elements.pick(kind, *hit) if elements is not None else None

@@ -33,7 +33,7 @@ class Renderer:
         self._background_vao = ctx.vertex_array(self.program("background.glsl"), [])
         self._legends: dict[tuple, moderngl.Texture] = {}
         self._legend_vao: moderngl.VertexArray | None = None
-        self._raymarch_vaos: dict[int, moderngl.VertexArray] = {}
+        self._raymarch_vaos: dict[tuple, moderngl.VertexArray] = {}
 
     def program(self, name: str, stages=None, **defines) -> moderngl.Program:
         key = (name, stages, tuple(sorted(defines.items())))
@@ -65,6 +65,20 @@ class Renderer:
             defines["WIREFRAME"] = 1
             stages.insert(-1, "geometry_shader")
         return self.program("patch.glsl" if patches else "mesh.glsl", tuple(stages), **defines)
+
+    def terrain_program(self, mesh: GpuMesh, display: DisplayParams) -> moderngl.Program:
+        """The GPU terrain's program variant (shaders/terrain_gpu.glsl): coloured by height and
+        slope, or per patch with display.strip_colors; facet shading and wireframe as meshes."""
+        from viewer.terrain_gpu import STAGES, program_defines
+
+        defines = program_defines(mesh.terrain.terrain, 2 if display.strip_colors else 3)
+        stages = list(STAGES)
+        if mesh.flat:
+            defines["FLAT"] = 1
+        if display.wireframe:
+            defines["WIREFRAME"] = 1
+            stages.insert(-1, "geometry_shader")
+        return self.program("terrain_gpu.glsl", tuple(stages), **defines)
 
     def draw(self, mesh: GpuMesh, display: DisplayParams, cam: CameraParams, viewport: tuple[int, int, int, int],
              marks=()) -> None:
@@ -100,6 +114,11 @@ class Renderer:
             _set(prog, u_level=float(mesh.patches.level), **surface)
             mesh.draw_patches(prog, (mesh.patches.level + 1) ** 2)
 
+        if mesh.terrain is not None:
+            prog = self.terrain_program(mesh, display)
+            _set(prog, **surface)
+            mesh.terrain.draw(prog, view, proj, viewport)
+
         if mesh.raymarch is not None:
             self._draw_raymarch(mesh.raymarch, view, proj, display)
 
@@ -132,22 +151,33 @@ class Renderer:
     def _draw_raymarch(self, march, view, proj, display: DisplayParams) -> None:
         """Sphere-trace the scene's implicit surface over the whole view (shaders/raymarch.glsl
         with the scene's `sdf` appended; one program per surface, compiled once)."""
-        key = ("raymarch", hash(march.sdf))
+        # the lighting terms are compiled in only when on: an untaken branch costs on llvmpipe
+        shadows, ao = float(march.shadows), int(march.ao)
+        defines = {**({"SHADOWS": 1} if shadows > 0 else {}), **({"AMBIENT_OCCLUSION": 1} if ao > 0 else {}),
+                   **({"NOT_A_DISTANCE": 1} if march.step < 1.0 else {})}
+        samples = getattr(self.ctx.fbo, "samples", None)  # the bound target's (None: not known)
+        if samples is None or samples > 1:
+            defines["SILHOUETTE_COVERAGE"] = 1  # the hits' share of the silhouette's pixels
+        key = ("raymarch", hash(march.sdf), tuple(defines))
         prog = self._programs.get(key)
         if prog is None:
-            sources = program_sources("raymarch.glsl")
+            sources = program_sources("raymarch.glsl", defines)
             sources["fragment_shader"] += "\n" + march.sdf
             prog = self._programs[key] = self.ctx.program(**sources)
             if len(self._programs) > 64:  # edited trees each compile one; keep the rest
                 for k in [k for k in self._programs if k[0] == "raymarch" and k != key][:16]:
+                    if k in self._raymarch_vaos:
+                        self._raymarch_vaos.pop(k).release()
                     self._programs.pop(k).release()
         inv = np.linalg.inv(view.astype(np.float64) @ proj.astype(np.float64))
         _set(prog, u_view=view, u_proj=proj, u_inv_view_proj=inv, u_box_lo=tuple(map(float, march.lo)),
              u_box_hi=tuple(map(float, march.hi)), u_color=display.color, u_steps=int(march.steps),
-             u_epsilon=float(march.epsilon), u_step=float(march.step))
-        vao = self._raymarch_vaos.get(prog.glo)
+             u_epsilon=float(march.epsilon), u_step=float(march.step), u_shadow_k=shadows, u_ao_steps=ao)
+        # by the program's key, released with it: a GL name (prog.glo) of a released program is
+        # handed out again, and a VAO found by it would draw with the program it was made for
+        vao = self._raymarch_vaos.get(key)
         if vao is None:
-            vao = self._raymarch_vaos[prog.glo] = self.ctx.vertex_array(prog, [])
+            vao = self._raymarch_vaos[key] = self.ctx.vertex_array(prog, [])
         vao.render(moderngl.TRIANGLES, vertices=3)
 
     def _draw_legend(self, key, make, viewport, corner: str = "left") -> None:

@@ -81,6 +81,28 @@ class GpuPatches:
 
 
 @dataclass
+class GpuTerrain:
+    """A fractal heightfield the tessellation shaders evaluate (shaders/terrain_gpu.glsl, drawn by
+    viewer/terrain_gpu.py): the grid of `generate(algorithm, size_exp, **arguments)` scaled to
+    `height` / `peak`, over the square [-extent/2, extent/2]^2, at a level of detail from each
+    patch's size on screen (`lod_pixels` per triangle edge; 0: every grid cell)."""
+
+    algorithm: str  # fbm or ridged: point-wise, so a shader evaluates it per vertex
+    size_exp: int
+    arguments: dict  # as geometry.terrain.generate takes them (octaves, H, seed, ...)
+    height: float
+    peak: float  # the largest |raw height| of the CPU grid: the same scaling as the CPU path
+    lod_pixels: float
+    colors: dict = field(default_factory=dict)  # shader uniforms of the height/slope colouring
+    extent: float = 2.0
+    tile: tuple[int, int] = (0, 0)
+
+    @property
+    def max_triangles(self) -> int:
+        return 2 * 4**self.size_exp
+
+
+@dataclass
 class Source:
     """The mesh behind the drawn triangles: what picking names, what a quantity colours and what
     `tessera export` writes. `mesh` is a TriMesh or a PolyMesh (quads stay quads); `vertex_of` maps
@@ -118,6 +140,8 @@ class Raymarch:
     steps: int = 160  # march steps per pixel at most
     epsilon: float = 2e-4  # a hit: f below this fraction of the box's diagonal
     step: float = 1.0  # each step this fraction of f: below 1 where f is not a distance (it may overshoot)
+    shadows: float = 0.0  # soft shadows' sharpness k (Quilez's penumbra estimate); 0: none
+    ao: int = 0  # ambient occlusion: samples of f along the normal; 0: none
 
 
 @dataclass
@@ -164,6 +188,7 @@ class SceneGeometry:
     tree: dict | None = None  # the scene's named parts the panel lists as a tree (viewer/tree_panel.py)
     instances: Instances | None = None  # draws drawn once per instance (positions in each mesh's own space)
     raymarch: Raymarch | None = None  # an implicit surface sphere-traced per pixel
+    terrain: GpuTerrain | None = None  # a heightfield tessellated and evaluated on the GPU
 
     @property
     def n_triangles(self) -> int:
@@ -172,6 +197,8 @@ class SceneGeometry:
         n = sum(d.n_triangles for d in self.draws)
         if self.patches is not None:
             n += len(self.patches.control) * 2 * self.patches.level**2
+        if self.terrain is not None:  # at full detail; the view's level of detail draws fewer
+            n += self.terrain.max_triangles
         return n
 
     @property
