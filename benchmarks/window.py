@@ -1,21 +1,22 @@
-"""Frame time of the real window (glfw, vsync off) at 1280x720 for each scene's defaults, with the
-panel shown and hidden, under the current DISPLAY or a private Xvfb when there is none.
+"""Frame times of the real window (glfw, vsync off) at 1280x720 with the panel shown, under the
+current DISPLAY or a private Xvfb when there is none: every scene's defaults, and the heaviest
+preset of the scenes that have one (issue 20).
 
-  orbit      the camera turns a little every frame (dragging): the 3D view is re-drawn each frame
-             (single-sampled while it moves, see viewer/progressive.py), panel shown
-  hidden     the same with the panel hidden (H): the 3D view takes the whole window
-  panel      the panel alone: building it (imgui, Python) + drawing it (fill + imgui draw data),
-             timed around a glFinish on each side
-  still      nothing moves: the refined (MSAA) image is presented, panel shown
-  refine     the one frame that re-draws the view with MSAA once it stops moving
-  pick on    "orbit" with picking on (P) and the pointer still: must cost nothing more
-  pick       one pick at the view's centre (the pick pass clipped to a pixel + the element's
-             facts), median of 20 after the first; "1st pick" builds the mesh's picking tables
+  full       orbiting (the camera turns a little every frame) at full detail: the adaptive detail
+             off, single-sampled (viewer/progressive.py)
+  moving     the same with adaptive detail on, once the coarser meshes are built (they are built
+             in the background after the first slow frames): the frame time, and the rung drawn
+  still      from the last moving frame to the full-quality image on screen (all levels, MSAA):
+             the REFINE_AFTER_S wait and the refine frame
+  panel      the panel alone when nothing in it changed: building it (imgui, Python) and drawing it
+             straight into the window (direct) or compositing the cached texture (cached), timed
+             around a glFinish on each side
 
-Targets (2-core machine, llvmpipe): every scene >= 60 fps (<= 16.7 ms) with the panel shown, and
-the panel <= 1.5 ms per frame.
+Our two columns per row are measured in the same round, interleaved (full, then moving), and
+the best of the rounds kept (the machine is shared and noisy). Targets (2-core machine,
+llvmpipe): moving <= 16.7 ms for every row, still <= 0.5 s, panel (cached) <= 1 ms.
 
-    .venv/bin/python benchmarks/window.py [--frames 120]
+    .venv/bin/python benchmarks/window.py [--frames 90] [--rounds 2] [--only subdivision,terrain]
 """
 
 from __future__ import annotations
@@ -32,26 +33,59 @@ import numpy as np
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 sys.path.insert(0, str(REPO / "tests"))
+sys.path.insert(0, str(REPO / "benchmarks"))
+from connectivity import cpu_name  # noqa: E402
 
 SIZE = (1280, 720)
+HEAVY = {  # the heaviest presets of the scenes that have them: [(name, {section: values})]
+    "subdivision": [("cube level 7", {"subdivision": {"mesh": "cube", "level": 7}})],
+    "terrain": [("1025²", {"terrain": {"size": 10}}), ("1025² on GPU", {"terrain": {"size": 10, "evaluation": "gpu"}})],
+    "teapot": [("level 64", {"teapot": {"tess_level": 64}})],
+    "scenegraph": [("forest 10,000", {"scenegraph": {"example": "forest"}})],
+    "sphere": [("256 x 512", {"sphere": {"latitudes": 256, "longitudes": 512}})],
+}
 
 
-def measure(app, frames: int, moving: bool) -> float:
+def settle(app, limit_s: float = 120.0) -> None:
+    """Frames until the scene is built, the coarser meshes asked for are built, and the view is still."""
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < limit_s:
+        app.frame()
+        app.window.swap_buffers()
+        busy = app.builder.pending or app.session.build_request(app.builder.cached) is not None
+        if not busy and not app.view.meshes.pending and app.view.refined:
+            return
+        time.sleep(0.005)
+
+
+def orbit_ms(app, frames: int) -> tuple[float, str]:
+    """Median frame time while orbiting, and the rung on screen at the end."""
     from viewer import orbit
 
-    app.run(frames=10)  # warm up: shaders, caches, imgui layout
     times = []
     for _ in range(frames):
         t = time.perf_counter()
-        if moving:
-            app.session.set_camera(orbit.orbit(app.session.settings.camera, 2.0, 0.0))
+        app.session.set_camera(orbit.orbit(app.session.settings.camera, 2.0, 0.0))
         app.frame()
         app.window.swap_buffers()
         times.append(time.perf_counter() - t)
-    return float(np.median(times) * 1e3)
+    rung = app.view.levels[app.view.level].label if app.view.level else "full"
+    return float(np.median(times[frames // 3:]) * 1e3), rung  # the first third finds the rung
 
 
-def panel_ms(app, frames: int) -> float:
+def still_s(app) -> float:
+    """Seconds from the end of a moving frame until the refined image has been presented."""
+    t0 = time.perf_counter()
+    for _ in range(1000):
+        app.frame()
+        app.ctx.finish()
+        app.window.swap_buffers()
+        if app.view.last_pass == "refine":
+            return time.perf_counter() - t0
+    return float("nan")
+
+
+def panel_ms(app, frames: int, cached: bool) -> float:
     from imgui_bundle import imgui
 
     w, h = app.window.size
@@ -64,47 +98,20 @@ def panel_ms(app, frames: int) -> float:
         app.panel.draw(app.session.settings, app.session.status, float(h))
         imgui.render()
         app.ctx.screen.use()
-        app.panel.clear_background(app.gui, fb, fb[0] / max(w, 1))
-        app.gui.render(imgui.get_draw_data())
+        sink = app.gui.cache if cached else app.gui
+        app.panel.clear_background(sink, fb, fb[0] / max(w, 1))
+        sink.render(imgui.get_draw_data())
         app.ctx.finish()
         times.append(time.perf_counter() - t)
-    return float(np.median(times) * 1e3)
-
-
-def pick_ms(app, n: int = 20) -> tuple[float, float]:
-    """(first pick, median of the next n) in ms at the centre of the view; nan for 2D scenes."""
-    w, h = app.window.size
-    x, y = app.panel.width + (w - app.panel.width) / 2, h / 2
-    times = []
-    for _ in range(n + 1):
-        app.ctx.finish()
-        t = time.perf_counter()
-        app.pick_at(x, y)
-        app.ctx.finish()
-        times.append((time.perf_counter() - t) * 1e3)
-    return times[0], float(np.median(times[1:]))
-
-
-def refine_ms(app) -> float:
-    """Time of the frame that draws the multisampled image once the view stops."""
-    for _ in range(100):
-        t = time.perf_counter()
-        app.frame()
-        app.ctx.finish()
-        ms = (time.perf_counter() - t) * 1e3
-        app.window.swap_buffers()
-        if app.view.last_pass == "refine":
-            return ms
-        time.sleep(0.01)
-    return float("nan")
+    return float(np.median(times[2:]) * 1e3)
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--frames", type=int, default=120)
-    ap.add_argument("--rounds", type=int, default=3, help="repeat and keep each column's best median (machine noise)")
+    ap.add_argument("--frames", type=int, default=90)
+    ap.add_argument("--rounds", type=int, default=2, help="repeat and keep each column's best (machine noise)")
+    ap.add_argument("--only", default="", help="comma-separated scene names")
     args = ap.parse_args()
-
     server = None
     if not os.environ.get("DISPLAY"):
         from xserver import Xvfb
@@ -112,13 +119,24 @@ def main() -> None:
         server = Xvfb()
         os.environ["DISPLAY"] = server.display
     try:
-        run(args.frames, args.rounds)
+        run(args.frames, args.rounds, [s for s in args.only.split(",") if s])
     finally:
         if server:
             server.stop()
 
 
-def run(frames: int, rounds: int) -> None:
+def rows(only):
+    from viewer.scenes import SCENES
+
+    for name in SCENES:
+        if only and name not in only:
+            continue
+        yield name, "defaults", {}
+        for label, values in HEAVY.get(name, ()):
+            yield name, label, values
+
+
+def run(frames: int, rounds: int, only) -> None:
     from viewer.app import App, open_window
     from viewer.scenes import SCENES
     from viewer.settings import Settings
@@ -126,36 +144,37 @@ def run(frames: int, rounds: int) -> None:
     window = open_window(SIZE, vsync=False)
     app = App(window, Settings.default(next(iter(SCENES))), Path(tempfile.gettempdir()))
     session = app.session
-    print(f"window {SIZE[0]}x{SIZE[1]}, {window.ctx.info['GL_RENDERER']}, MSAA {session.samples} when still, "
-          f"median of {frames} frames (ms)")
-    print(f"{'scene':<10} {'orbit':>8} {'fps':>6} {'hidden':>8} {'panel':>8} {'still':>8} {'refine':>8} "
-          f"{'pick on':>8} {'pick':>8} {'1st pick':>9}")
-    worst, worst_panel = 0.0, 0.0
-    for name in SCENES:
+    print(f"window {SIZE[0]}x{SIZE[1]}, {window.ctx.info['GL_RENDERER']} on {cpu_name()} ({os.cpu_count()} cores), "
+          f"MSAA {session.samples} when still; median frame (ms), best of {rounds} rounds")
+    print(f"{'scene':<12} {'preset':<15} {'full':>8} {'moving':>8} {'still s':>8} {'direct':>7} {'cached':>7}  "
+          "rung while moving")
+    worst = {"moving": 0.0, "still": 0.0, "cached": 0.0}
+    for name, label, values in rows(only):
         session.select_scene(name)
+        session.edit_scene(lambda p, name=name: Settings.default(name).params)
+        if not all(session.set_value(section, key, value) for section, kv in values.items() for key, value in kv.items()):
+            print(f"{name:<12} {label:<15} skipped: {session.status.error}")
+            continue
+        settle(app)
         best: dict[str, float] = {}
-        first_pick = None
+        rung = ""
         for _ in range(rounds):
-            session.panel_visible = True
-            row = {"moving": measure(app, frames, moving=True), "still": measure(app, frames, moving=False)}
-            session.set_value("camera", "azimuth", session.settings.camera.azimuth + 1)
-            row["refine"] = refine_ms(app)
-            session.panel_visible = False
-            row["hidden"] = measure(app, frames, moving=True)
-            session.panel_visible = True
-            row["panel"] = panel_ms(app, frames)
-            session.inspect.on = True
-            row["pick on"] = measure(app, frames, moving=True)
-            first, row["pick"] = pick_ms(app)
-            first_pick = first if first_pick is None else first_pick  # later rounds find the tables made
-            session.inspect.on = False
+            app.view.adaptive = False
+            full, _ = orbit_ms(app, frames)
+            app.view.adaptive = True
+            orbit_ms(app, frames // 2)  # finds the rung, asks for the coarser meshes
+            settle(app)
+            moving, rung = orbit_ms(app, frames)
+            still = still_s(app)
+            row = {"full": full, "moving": moving, "still": still,
+                   "direct": panel_ms(app, frames // 3, cached=False), "cached": panel_ms(app, frames // 3, cached=True)}
             best = {k: min(v, best.get(k, v)) for k, v in row.items()}
-        moving, still, refine, hidden, panel = (best[k] for k in ("moving", "still", "refine", "hidden", "panel"))
-        worst, worst_panel = max(worst, moving), max(worst_panel, panel)
-        print(f"{name:<10} {moving:>8.2f} {1000 / moving:>6.0f} {hidden:>8.2f} {panel:>8.2f} {still:>8.2f} {refine:>8.2f} "
-              f"{best['pick on']:>8.2f} {best['pick']:>8.2f} {first_pick:>9.1f}")
-    print(f"slowest scene while orbiting with the panel: {worst:.2f} ms ({1000 / worst:.0f} fps; target <= 16.7 ms); "
-          f"panel at most {worst_panel:.2f} ms (target <= 1.5 ms)")
+        for k in worst:
+            worst[k] = max(worst[k], best[k])
+        print(f"{name:<12} {label:<15} {best['full']:>8.2f} {best['moving']:>8.2f} {best['still']:>8.2f} "
+              f"{best['direct']:>7.2f} {best['cached']:>7.2f}  {rung}", flush=True)
+    print(f"worst: moving {worst['moving']:.2f} ms (target <= 16.7), still {worst['still']:.2f} s (target <= 0.5), "
+          f"panel cached {worst['cached']:.2f} ms (target <= 1)")
     app.release()
 
 

@@ -45,13 +45,27 @@ class ImguiRenderer:
         self._solid_vao = ctx.vertex_array(self._solid, [])
         self.textures: dict[int, moderngl.Texture] = {}
         self._filter = (moderngl.LINEAR, moderngl.LINEAR)
+        self._cache = None
+
+    @property
+    def cache(self):
+        """The panel kept in an offscreen image while unchanged (viewer/panel_cache.py), made on first use."""
+        if self._cache is None:
+            from viewer.panel_cache import PanelCache  # it builds on this module
+
+            self._cache = PanelCache(self)
+        return self._cache
 
     # -- textures imgui owns -------------------------------------------------------------
 
-    def update_textures(self) -> None:
+    def update_textures(self) -> bool:
+        """Service imgui's texture requests; whether there were any (a cached panel redraws)."""
+        changed = False
         for tex in imgui.get_platform_io().textures:
             if tex.status != imgui.ImTextureStatus.ok:
                 self._update_texture(tex)
+                changed = True
+        return changed
 
     def _update_texture(self, tex: imgui.ImTextureData) -> None:
         status = tex.status
@@ -79,8 +93,11 @@ class ImguiRenderer:
 
     # -- drawing -------------------------------------------------------------------------
 
-    def render(self, draw_data: imgui.ImDrawData) -> None:
-        self.update_textures()
+    def render(self, draw_data: imgui.ImDrawData, textures_done: bool = False) -> None:
+        """Draw into the bound framebuffer; `textures_done`: imgui's texture requests were
+        serviced already this frame (viewer/panel_cache.py compares before it draws)."""
+        if not textures_done:
+            self.update_textures()
         (px, py), (dw, dh) = draw_data.display_pos, draw_data.display_size
         sx, sy = draw_data.framebuffer_scale
         fb_w, fb_h = int(dw * sx), int(dh * sy)
@@ -144,6 +161,8 @@ class ImguiRenderer:
             buffer.write((ctypes.c_char * size).from_address(address))
 
     def release(self) -> None:
+        if self._cache is not None:
+            self._cache.release()
         for tex in imgui.get_platform_io().textures:
             if tex.status != imgui.ImTextureStatus.destroyed:
                 tex.status = imgui.ImTextureStatus.want_destroy
