@@ -64,6 +64,8 @@ CASES = {
     "terrain-facet": Case("terrain", "facet", {"terrain": {"normals": "vertex"}}),
     "terrain-no-water": Case("terrain", "no-water", {"terrain": {"water": True}}),
     "terrain-profile": Case("terrain", "profile", {"terrain": {"roughness": 0.3}}),
+    "terrain-two-tiles": Case("terrain", "two-tiles", {"terrain": {"tiles": 1}}),
+    "terrain-gpu-grazing": Case("terrain", "gpu-grazing", {"terrain": {"lod_pixels": 16.0}}),
     # legends: each row names an overlay; the twins take one overlay (and its row) away
     "terrain-profile-legend": Case("terrain", "profile", {"terrain": {"water": False}}, size=400),
     "curve-legend": Case("curve", "construction", {"curve": {"control_polygon": False}}, size=400),
@@ -83,6 +85,7 @@ CASES = {
     "simplify-lod-1000": Case("simplify", "lod-1000", {"simplify": {"lod": 250}}),
     "simplify-lod-4000": Case("simplify", "lod-4000", {"simplify": {"lod": 1000}}),
     "simplify-beside": Case("simplify", "beside", {"simplify": {"original": "overlay"}}),
+    "simplify-uv": Case("simplify", "spot-uv", {"simplify": {"attributes": "off"}}),
     # smoothing: the noisy bunny, each filter, curvature and an eigenvector through the colormap
     "smooth-noisy": Case("smooth", "noisy", {"smooth": {"noise": 0.5}}),
     "smooth-taubin": Case("smooth", "taubin", {"smooth": {"iterations": 3}}),
@@ -118,14 +121,18 @@ CASES = {
     "deform-ffd-taper": Case("deform", "ffd-taper", {"deform": {"lattice": (2.0, 2.0, 2.0)}}),
     "deform-arap-bend": Case("deform", "arap-bend", {"deform": {"preset": "lift"}}),
     "deform-arap-twist": Case("deform", "arap-twist", {"deform": {"amount": 2.0}}),
+    "deform-arap-regions": Case("deform", "arap-regions", {"deform": {"handles": "1453:0.1"}}),
     # implicit surfaces: sphere tracing and marching of each preset, a level-set slice
     "implicit-csg-classic": Case("implicit", "csg-classic", {"implicit": {"example": "rounded"}}),
     "implicit-csg-mesh": Case("implicit", "csg-classic-mesh", {"implicit": {"resolution": 16}}),
+    "implicit-csg-dual-contouring": Case("implicit", "csg-dual-contouring", {"implicit": {"mesher": "tetrahedra"}}),
     "implicit-csg-slice": Case("implicit", "csg-slice", {"implicit": {"slice_offset": 0.6}}, size=400),
     "implicit-blend": Case("implicit", "blend", {"implicit": {"blend": 0.0}}),
     "implicit-blend-mesh": Case("implicit", "blend-mesh", {"implicit": {"blend": 0.0}}),
     "implicit-torus-mesh": Case("implicit", "torus-mesh", {"implicit": {"example": "blend"}}),
     "implicit-quartic": Case("implicit", "quartic", {"implicit": {"example": "torus"}}),
+    "implicit-shadows": Case("implicit", "on-ground", {"implicit": {"shadows": 0.0}}),
+    "implicit-ao": Case("implicit", "on-ground", {"implicit": {"ao": 0}}),  # the same picture, another twin
     # point sampling: uniform clumps, Poisson-disk and farthest-point spread
     "sampling-uniform": Case("sampling", "uniform", {"sampling": {"seed": 1}}),
     "sampling-poisson": Case("sampling", "poisson", {"sampling": {"count": 500}}),

@@ -34,5 +34,31 @@ def offscreen(_offscreen_session):
 
 
 @pytest.fixture
+def make_gui(offscreen):
+    """make_gui(size) -> (ctx, renderer, target): an imgui context with our moderngl imgui renderer
+    and an offscreen target of `size`, released after the test (the panel tests draw into it)."""
+    from imgui_bundle import imgui
+
+    from viewer.imgui_renderer import ImguiRenderer
+    from viewer.offscreen import RenderTarget
+
+    made = []
+
+    def make(size):
+        imgui.create_context()
+        io = imgui.get_io()
+        io.set_ini_filename("")
+        io.display_size = size
+        made.append((ImguiRenderer(offscreen.ctx), RenderTarget(offscreen.ctx, size, 0)))
+        return (offscreen.ctx, *made[-1])
+
+    yield make
+    for renderer, target in made:
+        target.release()
+        renderer.release()
+        imgui.destroy_context()
+
+
+@pytest.fixture
 def update_golden(request) -> bool:
     return request.config.getoption("--update-golden")

@@ -419,7 +419,8 @@ def test_render_and_scenes_exit_0_with_outputs_or_2_with_one_line(capsys, argv, 
           suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
 @given(argv=gallery_argv())
 def test_gallery_exits_0_with_every_file_or_2_with_nothing(capsys, argv):
-    with invoked(capsys, argv, b"{}", watchdog_s=30) as (code, out, err, before, after, root):
+    # the watchdog catches a hang, it is no time limit: 115 presets take 10-30 s on 2 cores
+    with invoked(capsys, argv, b"{}", watchdog_s=90) as (code, out, err, before, after, root):
         assert code in (0, 2), (code, err)
         event(f"{argv[0]} exit {code}")
         if code == 2:

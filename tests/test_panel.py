@@ -21,23 +21,16 @@ STATUS = Status(stats={"vertices": 290, "triangles": 576}, frame_ms=16.0, render
 
 
 @pytest.fixture
-def gui(offscreen):
-    imgui.create_context()
-    io = imgui.get_io()
-    io.set_ini_filename("")
-    io.display_size = SIZE
-    renderer = ImguiRenderer(offscreen.ctx)
-    target = RenderTarget(offscreen.ctx, SIZE, 0)
-    yield offscreen.ctx, renderer, target
-    target.release()
-    renderer.release()
-    imgui.destroy_context()
+def gui(make_gui):
+    return make_gui(SIZE)
 
 
 def draw_panel(gui, settings: Settings, status: Status = STATUS, frames: int = 3, ui_scale: float = 1.0):
-    """A few frames, as imgui sizes windows from the previous frame; returns image and actions."""
+    """A few frames, as imgui sizes windows from the previous frame; returns image and actions.
+    The Learn section is folded, as by a user who has read it (tests/test_learn.py tests it open)."""
     ctx, renderer, target = gui
     panel = Panel(ui_scale)
+    panel.lesson.open_at_first = False
     for _ in range(frames):
         imgui.get_io().delta_time = 1 / 60
         imgui.new_frame()

@@ -121,6 +121,15 @@ ACTION_EFFECTS = {
     # a B-spline's "insert knot at t" (set up below): one more control point
     ActionKind.PRESS: ("curve", Action(ActionKind.PRESS, value="insert knot at t"),
                        lambda s, n: len(s.settings.params.points) == n + 1 and s.settings.params.knots == "custom"),
+    # the guided tour's first step (viewer/lessons/sphere.md): its preset, the camera kept
+    ActionKind.TOUR: ("sphere", Action(ActionKind.TOUR, value=+1),
+                      lambda s, n: s.settings.params == Settings.preset("sphere", s.tour.steps("sphere")[0].preset).params
+                      and s.settings.camera != CameraParams()),
+    ActionKind.TOUR_END: ("sphere", Action(ActionKind.TOUR_END), lambda s, n: not s.tour.active),
+    # a lesson question's setup: a preset, then --set assignments on top
+    ActionKind.SETUP: ("sphere", Action(ActionKind.SETUP, value=("list", ("display.wireframe=true",))),
+                       lambda s, n: s.settings.params == Settings.preset("sphere", "list").params
+                       and s.settings.display.wireframe),
 }
 
 
@@ -133,6 +142,8 @@ def test_every_action_kind_is_applied(kind):
         s.inspect.selected = s.inspect.hover = "a pick"  # what the window would have picked
     if kind is ActionKind.PRESS:
         s.apply(Action(ActionKind.SET, "curve", "kind", "bspline"))  # the curve kind that has the button
+    if kind is ActionKind.TOUR_END:
+        s.tour.active = True  # on, as a first step turns it
     before = getattr(s.settings.params, "seed", None) if scene == "terrain" else len(getattr(s.settings.params, "points", ()))
     assert not holds(s, before)  # not already so: the check can fail
     s.apply(action)

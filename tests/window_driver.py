@@ -78,6 +78,7 @@ X_CONNECTION = ctypes.CDLL(ctypes.util.find_library("X11") or "libX11.so.6").XOp
 
 window = open_window((960, 640), vsync=False)
 app = App(window, Settings.default("sphere").with_values("sphere", latitudes=6, longitudes=10), OUT / "shots")
+app.panel.lesson.open_at_first = False  # the Learn section folded: the widgets this drives stay in view
 wid = str(glfw.get_x11_window(window._window))
 frames(app, 6)
 before = grab(app, "start")
@@ -388,6 +389,7 @@ app.release()
 # says there is nothing to save
 window = open_window((640, 480), vsync=False)
 app = App(window, Settings.default("subdivision").with_values("subdivision", mesh=str(empty)), OUT / "shots-empty")
+app.panel.lesson.open_at_first = False  # the Learn section folded: the widgets this drives stay in view
 wid = str(glfw.get_x11_window(window._window))
 frames(app, 4)
 results["start_empty_error"] = app.session.status.error
@@ -404,6 +406,7 @@ app.release()
 window = open_window((640, 480), vsync=False)
 slow = Settings.default("subdivision").with_values("subdivision", mesh="spot", scheme="loop", level=4, cage=False)
 app = App(window, slow, OUT / "shots-slow")
+app.panel.lesson.open_at_first = False  # the Learn section folded: the widgets this drives stay in view
 wid = str(glfw.get_x11_window(window._window))
 results["slow_start_mesh"] = app.mesh is not None
 xdo("windowfocus", "--sync", wid)
@@ -421,6 +424,7 @@ app.release()
 window = open_window((900, 600), vsync=False)
 cube = Settings.default("shapes").with_values("shapes", shape="icosahedron")
 app = App(window, cube, OUT / "shots-pick")
+app.panel.lesson.open_at_first = False  # the Learn section folded: the widgets this drives stay in view
 wid = str(glfw.get_x11_window(window._window))
 xdo("windowfocus", "--sync", wid)
 settle(app)
@@ -456,6 +460,7 @@ app.release()
 # the slider names (the progressive mesh is read, not recomputed)
 window = open_window((1000, 700), vsync=False)
 app = App(window, Settings.default("simplify"), OUT / "shots-lod")
+app.panel.lesson.open_at_first = False  # the Learn section folded: the widgets this drives stay in view
 wid = str(glfw.get_x11_window(window._window))
 xdo("windowfocus", "--sync", wid)
 until(app, lambda: app.mesh is not None and not app.builder.pending)
@@ -484,6 +489,7 @@ app.release()
 os.environ["TESSERA_CONFIG_DIR"] = str(OUT / "prefs")
 window = open_window((900, 600), vsync=False)
 app = App(window, Settings.default("sphere"), OUT / "shots-prefs")
+app.panel.lesson.open_at_first = False  # the Learn section folded: the widgets this drives stay in view
 wid = str(glfw.get_x11_window(window._window))
 xdo("windowfocus", "--sync", wid)
 frames(app, 4)
@@ -510,6 +516,7 @@ app.release()
 results["prefs_file"] = json.loads((OUT / "prefs" / "window.json").read_text())
 window = open_window((900, 600), vsync=False)
 app = App(window, Settings.default("sphere"), OUT / "shots-prefs")
+app.panel.lesson.open_at_first = False  # the Learn section folded: the widgets this drives stay in view
 frames(app, 2)
 results["prefs_width_next_run"] = app.panel.width
 results["prefs_recent_next_run"] = list(app.session.status.recent_files)
@@ -517,6 +524,7 @@ app.release()
 (OUT / "prefs" / "window.json").write_text("{not json")
 window = open_window((900, 600), vsync=False)
 app = App(window, Settings.default("sphere"), OUT / "shots-prefs")
+app.panel.lesson.open_at_first = False  # the Learn section folded: the widgets this drives stay in view
 frames(app, 2)
 results["prefs_damaged_note"] = app.session.status.note
 results["prefs_damaged_width"] = app.panel.width

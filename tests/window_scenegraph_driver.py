@@ -34,6 +34,7 @@ X_CONNECTION = ctypes.CDLL(ctypes.util.find_library("X11") or "libX11.so.6").XOp
 
 window = open_window((1100, 700), vsync=False)
 app = App(window, Settings.default("scenegraph"), OUT / "shots")
+app.panel.lesson.open_at_first = False  # the Learn section folded: the widgets this drives stay in view
 frames(app, 6)
 wait_for_build(app)
 start = grab(app, OUT, "start")

@@ -25,6 +25,9 @@ class ActionKind(Enum):
     CLEAR_SELECTION = "clear_selection"
     EXPORT = "export"  # the mesh on screen as OBJ, beside the screenshots
     PRESS = "press"  # value: the label of one of the scene's own buttons (Scene.buttons)
+    TOUR = "tour"  # value: +1 (next) or -1 (previous) step of the scene's guided tour (viewer/tour.py)
+    TOUR_END = "tour_end"  # n / p go back to their own toggles
+    SETUP = "setup"  # value: (preset or "current", ("section.key=value", ...)): a lesson question's scene
 
 
 @dataclass(frozen=True)

@@ -14,12 +14,12 @@ import glfw
 from imgui_bundle import imgui
 
 from viewer import orbit
-from viewer.actions import Action, ActionKind
 from viewer.builder import BuildFailed, SceneBuilder
 from viewer.errors import TesseraError
 from viewer.gpu import GpuMesh
 from viewer.imgui_input import ImguiInput
 from viewer.imgui_renderer import ImguiRenderer
+from viewer.keys import key_actions, tour_step
 from viewer.offscreen import RenderTarget
 from viewer.panel import Panel
 from viewer.preferences import Preferences
@@ -59,23 +59,6 @@ def open_window(size=(1280, 720), title="tessera", vsync=True):
         return Window(title=title, gl_version=(4, 1), size=size, resizable=True, vsync=vsync, samples=0)
     except Exception as exc:  # moderngl-window raises ValueError; glfw may raise its own
         raise WindowUnavailable(f"cannot open a window ({str(exc) or type(exc).__name__})") from None
-
-
-def key_actions(keys) -> dict[int, Action]:
-    """The keys that send actions (`keys`: moderngl-window's key constants). Esc is the
-    window's own (App._escape): it closes a popup or cancels a drag before it quits."""
-    names = list(SCENES)
-    actions = {
-        keys.F: Action(ActionKind.TOGGLE_FACET),
-        keys.W: Action(ActionKind.TOGGLE, key="wireframe"),
-        keys.N: Action(ActionKind.TOGGLE, key="normal_vectors"),
-        keys.S: Action(ActionKind.SCREENSHOT),
-        keys.R: Action(ActionKind.RESET_CAMERA),
-        keys.H: Action(ActionKind.TOGGLE_PANEL),
-        keys.P: Action(ActionKind.TOGGLE_PICKING),
-    }
-    actions.update({glfw.KEY_1 + i: Action(ActionKind.SCENE, value=name) for i, name in enumerate(names[:9])})
-    return actions
 
 
 class App:
@@ -177,7 +160,7 @@ class App:
     def frame(self) -> None:
         now = time.perf_counter()
         dt, self._last_time = now - self._last_time, now
-        frame_ms = self._clock.tick(dt, self.view.last_pass)  # the pass of the frame dt was spent on
+        frame_ms = self._clock.tick(dt, self.view.last_pass, now)  # the pass dt was spent on; 4 Hz
         self.view.last_pass = ""
         session, status = self.session, self.session.status
         io = imgui.get_io()
@@ -194,8 +177,7 @@ class App:
         if session.panel_visible:
             status.stats = dict(self.mesh.stats) if self.mesh else {}
             status.tree, status.chart = (self.mesh.tree, self.mesh.chart) if self.mesh else (None, None)
-            if self.mesh and self.view.refined:
-                status.stats["view"] = "still image (its MSAA render's time above)"
+            status.stats.update(self.view.stats() if self.mesh else {})  # still image, or the rung on screen
             status.frame_ms = frame_ms
             for action in self.panel.draw(session.settings, status, float(h)):
                 session.apply(action)
@@ -215,11 +197,11 @@ class App:
         if self.mesh is not None:
             marks, marks_key = self.picking.update(dragging=self._drag_button is not None)
             self.view.draw(self.ctx.screen, self.mesh, self._display(), session.settings.camera,
-                           self.view_viewport(), session.samples, now, marks, marks_key)
+                           self.view_viewport(), session.samples, now, marks, marks_key, session.on_screen)
         self.ctx.screen.use()
         if session.panel_visible:
-            self.panel.clear_background(self.gui, (fb_w, fb_h), self._scale())
-            self.gui.render(imgui.get_draw_data())
+            self.panel.clear_background(self.gui.cache, (fb_w, fb_h), self._scale())
+            self.gui.cache.render(imgui.get_draw_data())  # re-rasterized only when it changed
 
     def _display(self):
         """The display settings to draw with: a quantity this mesh cannot be coloured by is shown
@@ -369,8 +351,9 @@ class App:
             return
         if action != keys.ACTION_PRESS or imgui.get_io().want_text_input:
             return
-        if key in self._keys:
-            self.session.apply(self._keys[key])
+        action = tour_step(keys, key) if self.session.tour.active else None
+        if action is not None or key in self._keys:
+            self.session.apply(action or self._keys[key])
 
     def _escape(self) -> None:
         """Esc: close the open popup (a text field's edit, which imgui cancels itself, and a

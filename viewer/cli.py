@@ -21,6 +21,10 @@ class _Parser(argparse.ArgumentParser):
     """argparse whose usage errors are one line like every other error, not usage text and SystemExit."""
 
     def error(self, message: str):
+        # argparse quotes the arguments it did not take whole: a pasted list of points can be
+        # thousands of characters, so the line names them cut short
+        if len(message) > 200:
+            message = message[:180] + "…"
         raise TesseraError(f"{message} (see `{self.prog} --help`)")
 
 
@@ -39,6 +43,8 @@ def _parser() -> argparse.ArgumentParser:
 
     sc = sub.add_parser("scenes", help="list scenes and every parameter with default, range and help")
     sc.add_argument("scene", nargs="?", help="only this scene (and the shared sections)")
+    sc.add_argument("--lesson", action="store_true",
+                    help="the scene's lesson instead: what it shows, the formulas, the course's questions, the tour")
 
     r = sub.add_parser("render", help="render one scene to a PNG offscreen")
     _scene_args(r)
@@ -88,6 +94,8 @@ def _parser() -> argparse.ArgumentParser:
     g.add_argument("--out", default="out", metavar="DIR",
                    help="output folder (default: out/), created if missing; every file is written at the end, or none")
     _common_render_args(g, default_size="400x400")
+    g.add_argument("--captions", action="store_true",
+                   help="each scene's presets in its tour's order, with the lesson's caption under each tile")
 
     sub.add_parser("info", help="what each GL backend gives: works?, renderer, GL version, samples, tessellation")
     return p
@@ -103,6 +111,7 @@ def _common_render_args(p: argparse.ArgumentParser, default_size: str | None = N
 def _scene_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("scene", nargs="?", help="scene name (see `tessera scenes`); optional with --settings")
     p.add_argument("--settings", metavar="FILE", help="JSON settings file (e.g. the one a screenshot writes)")
+    p.add_argument("--preset", metavar="NAME", help="start from one of the scene's presets (see `tessera scenes SCENE`)")
 
 
 def _set_arg(p: argparse.ArgumentParser) -> None:
@@ -142,7 +151,7 @@ def cmd_render(args) -> int:
 def cmd_gallery(args) -> int:
     from viewer.gallery import render_gallery
 
-    render_gallery(Path(given_out(args)), lambda s: apply_render_args(s, args), backend_of(args))
+    render_gallery(Path(given_out(args)), lambda s: apply_render_args(s, args), backend_of(args), getattr(args, "captions", False))
     return 0
 
 
@@ -152,6 +161,12 @@ def cmd_scenes(args) -> int:
 
     if args.scene is not None:
         Settings.default(args.scene)  # an unknown name is refused as everywhere else
+    if args.lesson:
+        from viewer.lesson_text import print_lesson
+
+        if args.scene is None:
+            raise TesseraError("--lesson needs a scene, e.g. `tessera scenes sphere --lesson`")
+        return print_lesson(args.scene)
     scenes = {n: s for n, s in SCENES.items() if args.scene in (None, n)}
     sections = [*((n, s.Params) for n, s in scenes.items()), *SHARED.items()]
     # one column width for every table, so keys, defaults and what is valid line up
@@ -248,7 +263,8 @@ def cmd_default(args) -> int:
     else:
         why = "no display (DISPLAY and WAYLAND_DISPLAY are unset)"
     print(f"tessera: {why}; rendering the gallery offscreen into out/")
-    args.out, args.set, args.size, args.samples = "out", [], "400x400", None
+    # a newcomer's first picture: each scene's presets in teaching order, with the lessons' captions
+    args.out, args.set, args.size, args.samples, args.captions = "out", [], "400x400", None, True
     return cmd_gallery(args)
 
 

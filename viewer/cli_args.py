@@ -50,10 +50,12 @@ def apply_render_args(settings: Settings, args) -> Settings:
 
 
 def start_settings(settings_file: str | None, scene: str | None, default_scene: str | None = None,
-                   command: str = "render") -> Settings:
+                   command: str = "render", preset: str | None = None) -> Settings:
     """The settings a run starts from, the same for the window and `tessera render`: the file,
     else the scene's defaults. A scene named beside a file must be the file's own: anything else
     is an error, not a choice between them."""
+    if settings_file and preset:
+        raise SettingsError(f"--preset {preset} and --settings {settings_file}: give one of them")
     if settings_file:
         settings = Settings.load(settings_file)
         if scene and scene != settings.scene:
@@ -63,11 +65,12 @@ def start_settings(settings_file: str | None, scene: str | None, default_scene: 
     scene = scene or default_scene
     if not scene:
         raise SettingsError(f"{command} needs a scene name or --settings FILE; see `tessera scenes`")
-    return Settings.default(scene)
+    return Settings.preset(scene, preset) if preset else Settings.default(scene)
 
 
 def settings_from_args(args) -> Settings:
-    return apply_render_args(start_settings(args.settings, args.scene, command=args.command), args)
+    return apply_render_args(start_settings(args.settings, args.scene, command=args.command,
+                                            preset=getattr(args, "preset", None)), args)
 
 
 def given_out(args) -> str | None:

@@ -20,7 +20,9 @@ from viewer.selection import KINDS
 from viewer.status import Status
 from viewer.settings import CameraParams, DisplayParams, Settings
 from viewer.chart_panel import draw_chart
+from viewer.lesson_panel import LessonPanel
 from viewer.tree_panel import TreePanel
+from viewer.implicit_panel import ImplicitPanel
 from viewer.widgets import list_widget, load_font, preset_params, status_has_mesh, widget, wrapped
 
 ERROR_COLOR = imgui.ImVec4(0.95, 0.25, 0.22, 1.0)
@@ -59,6 +61,7 @@ HELP = (
     ("R", "reset camera"),
     ("H", "hide / show this panel"),
     ("P", "picking: hover shows, click selects a face, vertex or edge (inspect)"),
+    ("Page Down / Up", "guided tour: the next / previous preset (learn); while it is on, N / P too"),
     ("Esc", "close a popup, cancel a drag; else quit"),
 )
 
@@ -92,7 +95,9 @@ class Panel:
         edited is the panel's, not a setting."""
         self._recent: list[str] = []
         self._inspect_was_on = False
+        self.lesson = LessonPanel(self._remember, ui_scale)  # the scene's lesson, questions and tour
         self.tree = TreePanel(self._remember)  # the scene graph's tree, node editor and gizmo choice
+        self.csg = ImplicitPanel(self._remember)  # the implicit scene's CSG tree editor
         self._quantities: tuple[str, ...] = ("none",)
         self.inspect_text: list[str] = []
         """The lines the inspect section showed last frame (tests read them)."""
@@ -138,6 +143,7 @@ class Panel:
         if changed:
             actions.append(Action(ActionKind.SCENE, value=names[index]))
         wrapped(MUTED, SCENES[settings.scene].title)
+        actions += self.lesson.draw(settings.scene, settings.params, status.tour, self.width)
 
         if imgui.collapsing_header(f"{settings.scene} parameters", imgui.TreeNodeFlags_.default_open):
             scene = SCENES[settings.scene]
@@ -159,6 +165,7 @@ class Panel:
                     actions.append(Action(ActionKind.REMOVE_POINT))
                 imgui.text_colored(MUTED, "drag the points in the view")
             actions += self.tree.draw(status.tree, settings.params)
+            actions += self.csg.draw(settings.scene, settings.params)
 
         display_open = imgui.collapsing_header("display", imgui.TreeNodeFlags_.default_open)
         self._remember("header:display")

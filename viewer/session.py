@@ -53,6 +53,7 @@ class Session:
         the preview's timing; `rng`: for "randomize seed" (the user asked for chance)."""
         self.status = Status()
         self.inspect = self.status.inspect  # the panel shows it; the window picks into it
+        self.tour = self.status.tour  # the guided tour through the presets (n / p)
         self.max_samples = max_samples
         self.screenshot_dir = Path(screenshot_dir)
         self.panel_visible = True
@@ -88,6 +89,12 @@ class Session:
     @property
     def key(self) -> tuple:
         return self.settings.scene, self.settings.params
+
+    @property
+    def on_screen(self) -> tuple | None:
+        """(scene, params) of the mesh on screen when it is the full build of the settings (not a
+        preview, not the last good scene kept after a failure); None otherwise."""
+        return self._shown if self._shown == self.key else None
 
     # -- actions -------------------------------------------------------------------------
 
@@ -131,6 +138,15 @@ class Session:
             self.inspect.clear()
         elif kind is ActionKind.EXPORT:
             self.export_requested = True  # the window hands over the mesh on screen (export)
+        elif kind is ActionKind.TOUR:
+            if (preset := self.tour.step(self.settings.scene, action.value)) is not None:
+                self.apply_preset(preset)
+            else:
+                self.status.error = f"scene {self.settings.scene!r} has no tour (viewer/lessons/)"
+        elif kind is ActionKind.TOUR_END:
+            self.tour.stop()
+        elif kind is ActionKind.SETUP:
+            self.apply_setup(*action.value)
         else:
             raise ValueError(f"unknown action {action!r}")  # a bug, not a user error
 
@@ -179,6 +195,25 @@ class Session:
         self.settings = settings
         self._scene_changed()
         self.status.error = None
+
+    def apply_setup(self, preset: str, assignments: tuple[str, ...] = ()) -> None:
+        """A lesson question's scene: a preset (or the scene as it is: "current") with `--set`
+        assignments on top, all or nothing."""
+        before = self.settings
+        if preset != "current":
+            self.apply_preset(preset)
+            if self.status.error:
+                return
+        try:
+            settings = self.settings
+            for assignment in assignments:
+                settings = settings.with_override(assignment)
+        except TesseraError as exc:
+            self.settings = before
+            self.status.error = str(exc)
+            return
+        self.settings = settings
+        self._scene_changed()
 
     def toggle(self, key: str) -> None:
         """Flip a display switch (wireframe, normal vectors, strip colors)."""

@@ -6,6 +6,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
+from viewer.tour import Tour
+
 
 @dataclass
 class Inspect:
@@ -38,6 +40,7 @@ class Status:
     colored: bool = False  # the mesh on screen is coloured by a quantity (its scene's own, or display.quantity)
     chart: Any = None  # the scene's chart (viewer/chart.py), which the panel also plots (ImPlot)
     tree: dict | None = None  # the scene's tree of named parts (the scene graph's nodes), if it has one
+    tour: Tour = field(default_factory=Tour)  # the guided tour's step on screen (n / p)
 
 
 class FrameClock:
@@ -46,15 +49,24 @@ class FrameClock:
     says nothing about the scene, so it leaves the time as it was; the refined (MSAA) render of
     the still image counts as it is, the single-sampled frames while the view moves smoothed."""
 
+    SHOW_EVERY_S = 0.25  # with `now`: the time shown changes 4 times a second (a panel that
+    # changes every frame is drawn every frame, not copied: viewer/panel_cache.py)
+
     def __init__(self) -> None:
         self.ms = 0.0
+        self._shown, self._shown_at = 0.0, -1e9
 
-    def tick(self, dt_s: float, rendered: str) -> float:
+    def tick(self, dt_s: float, rendered: str, now: float | None = None) -> float:
         """`dt_s`: the time since the last frame began, spent on that frame, whose view pass was
-        `rendered` ("fast", "refine", "cached" or "" when nothing was drawn)."""
+        `rendered` ("fast", "refine", "cached" or "" when nothing was drawn); `now` (seconds):
+        return the time to show, updated at most every SHOW_EVERY_S (a refine at once)."""
         ms = dt_s * 1e3
         if rendered == "refine" or (rendered == "fast" and self.ms == 0):
             self.ms = ms
         elif rendered == "fast":
             self.ms = 0.9 * self.ms + 0.1 * ms
-        return self.ms
+        if now is None:
+            return self.ms
+        if rendered == "refine" or now - self._shown_at >= self.SHOW_EVERY_S:
+            self._shown, self._shown_at = self.ms, now
+        return self._shown

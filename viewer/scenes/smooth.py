@@ -60,7 +60,7 @@ class SmoothParams:
     mu: float = param(-0.53, min=-0.99, max=-0.01, step=0.01, label="μ",
                       help="Taubin's inflating step (μ < 0, |μ| > λ); the pass band k_PB = 1/λ + 1/μ",
                       visible_when={"method": "taubin"})
-    step: float = param(1.0, min=0.01, max=1000.0, step=0.01,
+    step: float = param(1.0, min=0.001, max=1000.0, step=0.001,
                         help="Implicit fairing's time step, in units of the squared mean edge length (cotangent) "
                              "or of one umbrella step (uniform); large steps stay stable (explicit: they diverge)",
                         visible_when={"method": ("implicit", "explicit")})

@@ -1,0 +1,44 @@
+"""The Learn section and the guided tour in the real window under Xvfb (see window_learn_driver.py)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from xserver import run_driver
+
+HERE = Path(__file__).resolve().parent
+
+
+@pytest.fixture(scope="module")
+def driven(tmp_path_factory):
+    out = tmp_path_factory.mktemp("window-learn")
+    return out, run_driver(HERE / "window_learn_driver.py", out)
+
+
+def test_page_down_starts_the_tour_and_n_p_step_it(driven):
+    _, r = driven
+    assert r["learn_shown"]
+    assert r["page_down_first_step"] and r["n_second_step"] and r["p_back_to_first"]
+    assert r["n_left_normal_vectors"]  # while the tour is on, n steps instead of toggling
+    assert r["caption_position"][0] == 1
+
+
+def test_a_question_sets_up_its_scene_and_reveals_the_answer(driven):
+    _, r = driven
+    assert r["question_setup"]
+    assert r["answer_panel_change"] > 0.01  # the answer's box in the panel
+    assert r["answer_view_change"] < 0.001  # and nothing else: the scene stays as set up
+
+
+def test_the_arrows_and_end_tour(driven):
+    _, r = driven
+    assert r["arrow_steps_on"]
+    assert r["n_after_tour_toggles_normals"]
+
+
+def test_the_caption_shows_over_the_view_while_touring(driven):
+    _, r = driven
+    assert r["caption_band_change"] > 0.02  # the caption's box at the bottom of the view, gone after "end tour"
+    assert r["caption_rest_change"] < 0.001
