@@ -41,7 +41,11 @@ HEAVY = {  # the heaviest presets of the scenes that have them: [(name, {section
     "subdivision": [("cube level 7", {"subdivision": {"mesh": "cube", "level": 7}})],
     "terrain": [("1025²", {"terrain": {"size": 10}}), ("1025² on GPU", {"terrain": {"size": 10, "evaluation": "gpu"}})],
     "teapot": [("level 64", {"teapot": {"tess_level": 64}})],
-    "scenegraph": [("forest 10,000", {"scenegraph": {"example": "forest"}})],
+    "scenegraph": [("forest 10,000", {"scenegraph": {"example": "forest"}}),
+                   # issue 15: from among the trees, with and without the frustum culling
+                   ("forest inside", {"scenegraph": {"example": "forest"}, "camera": {"elevation": 14.0, "distance": 0.3}}),
+                   ("forest inside, no culling", {"scenegraph": {"example": "forest", "culling": False},
+                                                  "camera": {"elevation": 14.0, "distance": 0.3}})],
     "sphere": [("256 x 512", {"sphere": {"latitudes": 256, "longitudes": 512}})],
 }
 

@@ -17,6 +17,7 @@ from viewer.errors import SettingsError
 from viewer.renderer import Renderer
 from geometry.scene_graph.flatten import face_runs
 from viewer.scenes.scenegraph import SceneGraphParams, SceneGraphScene, base_graph
+from viewer.scenes import SCENES
 from viewer.settings import Settings
 
 
@@ -290,3 +291,63 @@ def test_a_click_that_picks_a_node_selects_it_and_other_picks_change_nothing():
     assert q.node == "WORLD/table1Trans/table1Rot/top1Trans"
     assert SceneGraphScene.picked(q, {"node": q.node}) is q
     assert SceneGraphScene.picked(p, {}) is p
+
+
+def test_coarse_trees_are_the_same_forest_with_simpler_meshes():
+    """scenegraph.tree_detail=coarse: node for node the same graph (paths, world transforms),
+    its two shared meshes simpler (16 or 12 triangles a tree instead of 40): the moving view's levels,
+    closed and outward, so back faces may be culled."""
+    from geometry.meshcheck import mesh_stats
+
+    full = example("forest", trees=400)
+    tris = lambda g: sum(len(g.meshes[name].faces) for name in ("trunk", "crown"))  # noqa: E731
+    for detail, n in (("coarse", 16), ("coarsest", 12)):
+        coarse = example("forest", trees=400, detail=detail)
+        assert full.paths() == coarse.paths()
+        np.testing.assert_array_equal(full.world_all(), coarse.world_all())
+        assert (tris(full), tris(coarse)) == (40, n)
+        for part in coarse.meshes.values():
+            stats = mesh_stats(part)
+            assert stats.is_closed and stats.is_consistently_oriented and part.signed_volume() > 0  # outward
+    with pytest.raises(Exception, match="detail"):
+        example("forest", trees=4, detail="billboard")
+
+
+def test_the_moving_forest_draws_coarse_trees_and_other_examples_have_no_such_level():
+    from viewer.detail import COARSER
+
+    p = Settings.default("scenegraph").with_values("scenegraph", example="forest").params
+    (coarse, label), (coarsest, _) = COARSER["scenegraph"](p)
+    assert (coarse.tree_detail, coarsest.tree_detail) == ("coarse", "coarsest") and "16" in label
+    assert COARSER["scenegraph"](Settings.default("scenegraph").params) == []  # the table: nothing coarser
+    built = SCENES["scenegraph"]().build(dataclasses.replace(coarse, trees=400))
+    assert built.n_triangles == 400 * 16
+
+
+def test_back_faces_are_skipped_only_where_no_one_can_see_them(offscreen):
+    """Closed, outward meshes under transforms that do not mirror: culling back faces leaves the
+    picture as it was (but for a pixel where a back face tied in depth with a front one) and halves the triangles a software rasterizer sets up; a
+    mirrored node or an open mesh turns it off."""
+    from geometry.mesh import TriMesh
+    from geometry.scene_graph import SceneGraph, Transform
+    from geometry.scene_graph.flatten import layout
+    from imagecompare import compare
+    from viewer.scene_graph_draw import closed_surfaces
+
+    settings = Settings.preset("scenegraph", "table").with_values("render", width=160, height=120, samples=0)
+    mesh = offscreen.build(settings)
+    assert mesh.closed
+    culled = offscreen.draw(mesh, settings)
+    mesh.closed = False
+    plain = offscreen.draw(mesh, settings)
+    result = compare(culled, plain)
+    assert result.matches and result.fraction < 1e-3
+
+    g = example("table")
+    assert closed_surfaces(g, g.world_all(), layout(g))
+    g.set_local(g.find("top1Trans"), Transform(scale=(1.0, -1.0, 1.0)))  # a mirror
+    assert not closed_surfaces(g, g.world_all(), layout(g))
+    open_box = SceneGraph()
+    open_box.add_mesh("lid", TriMesh(np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0.0]]), np.array([[0, 1, 2]])))
+    open_box.add("lid", mesh="lid")
+    assert not closed_surfaces(open_box, open_box.world_all(), layout(open_box))

@@ -98,7 +98,17 @@ def _implicit(p) -> list[tuple[object, str]]:
     return [(dataclasses.replace(p, resolution=r), f"marching grid {r}³ of {p.resolution}³")]
 
 
+def _scenegraph(p) -> list[tuple[object, str]]:
+    # 10,000 instanced trees are vertex work, which fewer pixels do not reduce: simpler shared
+    # meshes for the same nodes (40 -> 16 -> 12 triangles a tree) do, about in proportion
+    if p.example != "forest" or p.file or p.tree_detail != "full":
+        return []
+    return [(dataclasses.replace(p, tree_detail="coarse"), "coarse trees: 16 triangles of 40"),
+            (dataclasses.replace(p, tree_detail="coarsest"), "coarsest trees: 12 triangles of 40")]
+
+
 COARSER: dict[str, Callable[[object], list[tuple[object, str]]]] = {
+    "scenegraph": _scenegraph,
     "subdivision": _subdivision,
     "teapot": _tessellated,
     "patch": _tessellated,

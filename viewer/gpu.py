@@ -78,6 +78,7 @@ class GpuMesh:
         self.half_extent = geometry.half_extent()
         self._own_frame = (self.center, self.radius, self.half_extent)
         self.flat = geometry.flat
+        self.closed = geometry.closed  # the surface pass skips back faces (renderer)
         self.legend = legend_entries(geometry)
         self.source, self.draws = geometry.source, draws  # for picking (viewer/selection.py)
         self.chart, self.table = geometry.chart, geometry.table

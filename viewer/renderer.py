@@ -105,10 +105,13 @@ class Renderer:
             if quantity is not None:
                 quantity[1].use(1)
                 prog["u_colors"].value = 1
+            if mesh.closed:  # a software rasterizer sets up every triangle: half of them face away
+                ctx.enable(moderngl.CULL_FACE)
             if "u_first_triangle" in prog:
                 mesh.draw_numbered(prog, prog["u_first_triangle"])
             else:
                 mesh.draw(prog, prog["u_draw_id"] if "u_draw_id" in prog else None)
+            ctx.disable(moderngl.CULL_FACE)
         if mesh.patches is not None:
             prog = self.surface_program(mesh, display, patches=True)
             _set(prog, u_level=float(mesh.patches.level), **surface)

@@ -10,6 +10,7 @@ from functools import lru_cache
 import numpy as np
 
 from geometry.mesh import TriMesh
+from geometry.meshcheck import mesh_stats
 from geometry.scene_graph import SceneGraph
 from geometry.scene_graph.culling import cull, frustum_planes
 from geometry.scene_graph.flatten import Flattened, face_runs, flatten, layout
@@ -94,6 +95,32 @@ def tinted(colors: np.ndarray, mask: np.ndarray, color) -> np.ndarray:
     return out
 
 
+def closed_surfaces(graph: SceneGraph, world: np.ndarray, blocks) -> bool:
+    """Whether back faces can be skipped: every mesh drawn is closed and oriented outward (the
+    mesh core's checks, once per distinct mesh) and no node mirrors it (det > 0), so a triangle
+    facing away is always behind a front face of its own surface."""
+    for b in blocks:
+        mesh = graph.meshes[b.key]
+        if not _outward_closed(mesh):
+            return False
+        if len(b.nodes) and not (np.linalg.det(world[b.nodes][:, :3, :3]) > 0).all():
+            return False
+    return True
+
+
+_CLOSED: dict[int, tuple[TriMesh, bool]] = {}  # id -> (the mesh, kept so its id is not reused; verdict)
+
+
+def _outward_closed(mesh: TriMesh) -> bool:
+    hit = _CLOSED.get(id(mesh))
+    if hit is None or hit[0] is not mesh:
+        if len(_CLOSED) > 64:
+            _CLOSED.clear()
+        stats = mesh_stats(mesh)
+        hit = _CLOSED[id(mesh)] = (mesh, stats.is_closed and stats.is_consistently_oriented and mesh.signed_volume() > 0)
+    return hit[1]
+
+
 def world_geometry(graph: SceneGraph, name: str, instancing: bool, culling: bool,
                    selected: int | None, selected_color) -> SceneGeometry:
     """The graph's triangles as a SceneGeometry, flattened or instanced (the selected node's
@@ -121,6 +148,7 @@ def world_geometry(graph: SceneGraph, name: str, instancing: bool, culling: bool
             nodes=[b.nodes for b in blocks],
             first_face=[b.first_face + len(b.faces) * np.arange(len(b.nodes)) for b in blocks],
             world_faces=lambda: lazy().faces, cull=_node_culler(graph) if culling else None)
+    geometry.closed = closed_surfaces(graph, world, blocks)
     geometry.source = Source(lambda: TriMesh(lazy().positions, lazy().faces), name=name,
                              origin=_origin(graph, lazy), fields=_fields(graph, lazy), ray=_ray(graph),
                              writers={".gltf": _writer(graph), ".glb": _writer(graph)})

@@ -14,7 +14,7 @@ import numpy as np
 
 from ..errors import GeometryError
 from ..mesh import TriMesh
-from ..primitives import cube, icosphere
+from ..primitives import cube, icosphere, octahedron
 from ..validate import choice, integer, number
 from .graph import SceneGraph
 from .transform import Transform
@@ -143,20 +143,43 @@ def robot(joints=(0.0, 30.0, -45.0, 0.0, 30.0, 0.0)) -> SceneGraph:
 
 
 # ---------------------------------------------------------------------- the forest
-def forest(trees=10_000, seed=0, spacing=2.0, patch=10) -> SceneGraph:
+TREE_DETAILS = ("full", "coarse", "coarsest")
+
+
+def pyramid(radius: float) -> TriMesh:
+    """A regular tetrahedron with a vertex up (a conifer's crown in 4 triangles), in the sphere of `radius`."""
+    a = 2 * np.pi * np.arange(3) / 3
+    ring = radius * 2 * np.sqrt(2) / 3
+    p = np.vstack([[0.0, 0.0, radius], np.column_stack([ring * np.cos(a), ring * np.sin(a), np.full(3, -radius / 3)])])
+    return TriMesh(p, np.array([[0, 1, 2], [0, 2, 3], [0, 3, 1], [1, 3, 2]]))
+
+
+def tree_meshes(detail: str) -> tuple[TriMesh, TriMesh]:
+    """The forest's trunk and crown, all closed: full 20 + 20 triangles (a hexagonal prism, an
+    icosahedron); coarse 8 + 8 (a triangular prism, an octahedron); coarsest 8 + 4 (a pyramid)."""
+    detail = choice(detail, "detail", TREE_DETAILS)
+    if detail == "full":
+        return prism(6, 0.12, 1.0), icosphere(0, 0.7)
+    return prism(3, 0.12, 1.0), octahedron(0.7) if detail == "coarse" else pyramid(0.7)
+
+
+def forest(trees=10_000, seed=0, spacing=2.0, patch=10, detail="full") -> SceneGraph:
     """`trees` trees on a square grid with seeded jitter, in patches of patch x patch trees.
 
     Each tree is a node (position, turn, size) with a trunk and a crown child: two meshes in all,
     low-poly (an icosahedron on a hexagonal prism: 40 triangles a tree, 400k for 10,000, which a
-    software rasterizer draws at frame rate). Patches give hierarchical culling whole blocks to skip."""
+    software rasterizer draws at frame rate). Patches give hierarchical culling whole blocks to skip.
+    `detail` "coarse" or "coarsest" is the same forest, node for node, with simpler shared meshes
+    (16 or 12 triangles a tree, tree_meshes): the levels of detail of the moving view."""
     n = integer(trees, "trees", 1, MAX_TREES)
     seed = integer(seed, "seed", 0)
     spacing = number(spacing, "spacing")
     patch = integer(patch, "patch", 1)
     rng = np.random.default_rng(seed)
     g = SceneGraph()
-    g.add_mesh("trunk", prism(6, 0.12, 1.0))
-    g.add_mesh("crown", icosphere(0, 0.7))
+    trunk, crown = tree_meshes(detail)
+    g.add_mesh("trunk", trunk)
+    g.add_mesh("crown", crown)
     side = math.ceil(math.sqrt(n))
     jitter = rng.uniform(-0.3, 0.3, (n, 2)) * spacing
     turn = rng.uniform(0.0, 360.0, n)
@@ -192,7 +215,7 @@ _PARAMS = {
     "table": ("lamp_base", "lamp_arm", "lamp_head"),
     "solar": ("time",),
     "robot": ("joints",),
-    "forest": ("trees", "seed", "spacing", "patch"),
+    "forest": ("trees", "seed", "spacing", "patch", "detail"),
 }
 
 

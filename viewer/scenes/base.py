@@ -171,6 +171,7 @@ class SceneGeometry:
     normals: np.ndarray
     draws: list[Draw]
     flat: bool = False  # facet normals from screen-space derivatives (strips share vertices)
+    closed: bool = False  # every triangle on a closed, outward surface, none mirrored: back faces may be skipped
     info: dict[str, Any] = field(default_factory=dict)
     lines: list[Lines] = field(default_factory=list)
     curves: list[GpuCurve] = field(default_factory=list)

@@ -18,6 +18,7 @@ import numpy as np
 from geometry.errors import GeometryError
 from geometry.scene_graph import EXAMPLES, SceneGraph, Transform, example
 from geometry.scene_graph.bounds import node_boxes, subtree_boxes
+from geometry.scene_graph.examples import TREE_DETAILS
 from geometry.scene_graph.transform import decompose
 from viewer.errors import SettingsError
 from viewer.node_edits import KEY as EDITS_KEY
@@ -52,6 +53,10 @@ class SceneGraphParams:
                             help="Robot: the joint angles, base first (degrees)", visible_when={"example": "robot"})
     trees: int = param(10000, min=1, max=40000, step=100, help="Forest: the number of trees (instances)",
                        visible_when={"example": "forest"})
+    tree_detail: str = param("full", choices=TREE_DETAILS, label="tree meshes",
+                             help="Forest: the shared tree meshes, full (40 triangles a tree), coarse (16) or coarsest (12); "
+                                  "the window draws coarse ones while the view moves and its frames are slow",
+                             visible_when={"example": "forest"})
     bounds: str = param("none", choices=BOUNDS,
                         help="Each subtree's bounding box (or sphere), the smallest enclosing its children's, "
                              "coloured by depth")
@@ -89,13 +94,13 @@ def base_graph(p: SceneGraphParams) -> tuple[SceneGraph, list[str], str]:
     elif p.example == "robot":
         graph = example("robot", joints=tuple(p.joints))
     else:
-        graph = _forest(p.trees)
+        graph = _forest(p.trees, p.tree_detail)
     return graph, [], p.example
 
 
 @lru_cache(maxsize=2)
-def _forest(trees: int) -> SceneGraph:
-    return example("forest", trees=trees)
+def _forest(trees: int, detail: str) -> SceneGraph:
+    return example("forest", trees=trees, detail=detail)
 
 
 def editable(graph: SceneGraph, p: SceneGraphParams) -> SceneGraph:
