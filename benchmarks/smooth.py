@@ -205,7 +205,7 @@ def scene_iterations() -> int:
 
 
 def _real_original(name, stamp):
-    from viewer.scenes.simplify import original_mesh
+    from viewer.scenes.simplify_input import original_mesh
 
     return original_mesh(name, stamp)
 

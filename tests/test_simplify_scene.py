@@ -9,7 +9,8 @@ import pytest
 from geometry.simplification import topology_report
 from geometry.simplification.clustering import cell_ids
 from test_cli import one_error_line, run
-from viewer.scenes.simplify import SimplifyScene, grid_lines, original_mesh, progressive
+from viewer.scenes.simplify import SimplifyScene, grid_lines, progressive
+from viewer.scenes.simplify_input import original_mesh
 from viewer.settings import Settings
 
 
@@ -140,7 +141,7 @@ def test_the_file_s_normals_are_carried_through_the_collapses():
     carried normals stay close to the simplified surface's own (mean angle to its area-weighted
     vertex normals), where an unrelated field would not."""
     from geometry.normals import vertex_normals
-    from viewer.scenes.simplify import file_normals, with_file_normals
+    from viewer.scenes.simplify_input import file_normals, with_file_normals
 
     original = original_mesh("bob", 0.0)
     mesh, carried = with_file_normals("bob", 0.0, "qem", original.n_faces // 10)
@@ -183,7 +184,7 @@ def test_the_edge_cost_heatmap_bins_every_edge_cheapest_first():
 
 
 def test_carried_uvs_colour_the_wedges_and_keep_spot_s_seams():
-    from viewer.scenes.simplify import file_uvs, with_uvs
+    from viewer.scenes.simplify_input import file_uvs, with_uvs
 
     g = _build(mesh="spot", attributes="uv")
     mesh = g.source.mesh

@@ -67,7 +67,7 @@ def _build(key: tuple):
     return get_scene(key[0])().build(key[1])
 
 
-def _submit(key: tuple, report=None) -> Future:
+def submit(key: tuple, report=None) -> Future:
     """_build(key) on a daemon thread of its own; its result or exception in the future, its
     report_progress calls to report(done, total, unit)."""
     future: Future = Future()
@@ -113,7 +113,7 @@ class SceneBuilder:
             if job is not None and not job.future.done():
                 return None  # one build at a time: this one starts when that one is done
             job = self._job = _Job(key, Future(), time.perf_counter())
-            job.future = _submit(key, job.report)
+            job.future = submit(key, job.report)
         try:
             geometry = job.future.result(timeout=SYNC_BUILD_S)
         except FutureTimeout:

@@ -14,7 +14,7 @@ from collections import OrderedDict
 
 import moderngl
 
-from viewer.builder import _submit  # one owner of the build threads (daemon, progress-free)
+from viewer.builder import submit  # one owner of the build threads (daemon, progress-free)
 from viewer.gpu import GpuMesh
 
 MESHES = 12  # coarse meshes kept on the GPU (a ladder has at most 3)
@@ -58,7 +58,7 @@ class DetailMeshes:
                 self._evict(keep)
         if self._queue:
             key = self._queue.pop(0)
-            self._job = (key, _submit(key))
+            self._job = (key, submit(key))
 
     @property
     def pending(self) -> bool:

@@ -84,8 +84,13 @@ class LessonPanel:
         for lesson in lessons:
             imgui_md.render_unindented(lesson.body)
         imgui.end_child()
-        for lesson in lessons:
-            actions += self._questions(lesson)
+        count = sum(len(lesson.questions) for lesson in lessons)
+        # the questions fold on their own, so a teacher keeps the text and hides the answers' list
+        if count and imgui.tree_node_ex(f"the course's questions ({count})##questions.{scene}",
+                                        imgui.TreeNodeFlags_.default_open):
+            for lesson in lessons:
+                actions += self._questions(lesson)
+            imgui.tree_pop()
         return actions
 
     def _caption_over_view(self, scene: str, params, tour, view_left: float) -> None:

@@ -31,7 +31,7 @@ from geometry.normals import vertex_normals
 from viewer.chart import Chart, Series
 from viewer.params import Numbers, param
 from viewer.scenes.base import Draw, Lines, Scene, SceneGeometry, Source
-from viewer.scenes.simplify import original_mesh
+from viewer.scenes.simplify_input import original_mesh
 from viewer.scenes.subdivision import BUILT_IN, mesh_key
 
 METHODS = ("ffd", "arap")

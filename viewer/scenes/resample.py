@@ -17,7 +17,7 @@ from geometry.simplification import topology_report
 from viewer.chart import Chart, Series
 from viewer.params import param
 from viewer.scenes.base import Draw, Scene, SceneGeometry, Source, report_progress
-from viewer.scenes.simplify import original_mesh
+from viewer.scenes.simplify_input import original_mesh
 from viewer.scenes.subdivision import mesh_key, mesh_param
 
 SCHEMES = ("loop", "butterfly", "sqrt3", "midpoint", "catmull-clark")

@@ -25,7 +25,7 @@ from geometry.validate import choice, integer, positive
 from viewer.params import param
 from viewer.scenes.base import Lines, Scene, SceneGeometry, report_progress
 from viewer.scenes.shading import triangle_list_geometry
-from viewer.scenes.simplify import original_mesh
+from viewer.scenes.simplify_input import original_mesh
 from viewer.scenes.subdivision import mesh_key, mesh_param
 
 COLORS = ("order", "density", "none")

@@ -19,18 +19,18 @@ from pathlib import Path
 import numpy as np
 
 from geometry.mesh import TriMesh
-from geometry.normals import face_normals, vertex_normals
+from geometry.normals import vertex_normals
 from geometry.quantities import Quantity
 from geometry.sections import grid_sections
 from geometry.errors import GeometryError
-from geometry.obj import read_obj
-from geometry.simplification import ProgressiveMesh, decimate, simplify, topology_report
+from geometry.simplification import ProgressiveMesh, simplify, topology_report
 from geometry.surface_distance import surface_distance
 from viewer.colormap import sample
 from viewer.params import param
 from viewer.scenes.base import Draw, Lines, Scene, SceneGeometry, Source, report_progress
 from viewer.scenes.shading import triangle_list_geometry
-from viewer.scenes.subdivision import ASSETS, BUILT_IN, base_mesh, mesh_file, mesh_key, mesh_param, up_axis, z_up
+from viewer.scenes.simplify_input import original_mesh, uv_geometry, with_file_normals, with_uvs
+from viewer.scenes.subdivision import mesh_key, mesh_param
 
 METHODS = ("qem", "melax", "clustering")
 COLLAPSE = ("melax", "qem")
@@ -83,86 +83,6 @@ class SimplifyParams:
                             help="uv: colour the result by the OBJ file's texture coordinates (u red, v green), "
                                  "carried per corner through the collapses with their seams kept (wedges, "
                                  "Hoppe 1999)", visible_when={"method": COLLAPSE})
-
-
-@lru_cache(maxsize=8)
-def original_mesh(name: str, stamp: float) -> TriMesh:
-    """The mesh to simplify, as triangles (a polygon mesh is triangulated), read once."""
-    mesh = base_mesh(name, stamp)
-    return mesh if isinstance(mesh, TriMesh) else mesh.to_trimesh()
-
-
-@lru_cache(maxsize=8)
-def file_normals(name: str, stamp: float) -> np.ndarray:
-    """(V, 3) the OBJ file's normals per vertex, turned as the mesh is (z up): the unit sum of the
-    normals its corners name (the file's own where they agree; a crease's are averaged)."""
-    path = mesh_file(name, "simplify.normals=file")
-    obj = read_obj(path)
-    has = obj.face_normals >= 0
-    if not has.all():
-        raise GeometryError(f"simplify.normals=file: {path} has corners without normals (no v//vn); "
-                            "valid here: vertex, facet")
-    summed = np.zeros((len(obj.positions), 3))
-    np.add.at(summed, obj.face_vertices, obj.normals[obj.face_normals])
-    normals = summed / np.maximum(np.linalg.norm(summed, axis=1, keepdims=True), 1e-30)
-    return z_up(normals) if up_axis(name, "y") == "y" else normals
-
-
-@lru_cache(maxsize=16)
-def with_file_normals(name: str, stamp: float, method: str, target: int):
-    """(mesh, its carried unit normals): decimate() carries the file's normals through every
-    collapse, interpolated at the kept vertex's new place along the edge (Garland & Heckbert 1998
-    extend the quadrics with attributes instead; interpolation is what the course can check)."""
-    d = decimate(original_mesh(name, stamp), method, target, attributes={"normal": file_normals(name, stamp)})
-    n = d.attributes["normal"]
-    return d.mesh, n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-30)
-
-
-@lru_cache(maxsize=8)
-def file_uvs(name: str, stamp: float) -> tuple[np.ndarray, np.ndarray]:
-    """The OBJ file's texture coordinates per corner of the mesh's triangles: (values (T, 2),
-    index (F, 3)), corner by corner as the triangulation takes them."""
-    if name in BUILT_IN and name not in ASSETS:
-        raise GeometryError(f"simplify.attributes=uv: {name!r} is built in and has no texture coordinates; valid here: off")
-    path = mesh_file(name, "simplify.attributes=uv")
-    obj = read_obj(path)
-    corners = obj.to_polymesh().triangulate_corners()
-    vt = obj.face_texcoords[corners]
-    problem = ("has corners without texture coordinates (no v/vt)" if (vt < 0).any() else
-               "triangulates differently from the mesh shown"
-               if not np.array_equal(obj.face_vertices[corners], original_mesh(name, stamp).faces) else None)
-    if problem:
-        raise GeometryError(f"simplify.attributes=uv: {path} {problem}; valid here: off")
-    return obj.texcoords[:, :2], vt
-
-
-@lru_cache(maxsize=16)
-def with_uvs(name: str, stamp: float, method: str, target: int):
-    """(mesh, uv values (W, 2), index (F, 3)): decimate() carries the file's UVs per corner,
-    each corner interpolated on its side of any seam, and QEM keeps the seams by penalty planes
-    (geometry/simplification/wedges.py); so this mesh is simplified again, not a level of the
-    progressive mesh."""
-    d = decimate(original_mesh(name, stamp), method, target, corner_attributes={"uv": file_uvs(name, stamp)})
-    values, index = d.corner_attributes["uv"]
-    return d.mesh, values, index
-
-
-def uv_geometry(mesh: TriMesh, values: np.ndarray, index: np.ndarray, normals: str, info: dict, name: str):
-    """One drawn vertex per wedge (per corner for facet normals), coloured by its uv: a seam
-    shows as a change of colour along an edge, an average across it would blur it."""
-    lo, hi = values.min(axis=0), values.max(axis=0)
-    rgb = np.column_stack([np.clip((values - lo) / np.where(hi > lo, hi - lo, 1.0), 0, 1), np.full(len(values), 0.35)])
-    wedge_vertex = np.zeros(len(values), dtype=np.int64)
-    wedge_vertex[index.reshape(-1)] = mesh.faces.reshape(-1)
-    if normals == "facet":
-        n = np.repeat(face_normals(mesh.positions, mesh.faces), 3, axis=0)
-        positions, colors = mesh.positions[mesh.faces].reshape(-1, 3), rgb[index].reshape(-1, 3)
-        faces, vertex_of = np.arange(3 * mesh.n_faces).reshape(-1, 3), mesh.faces.reshape(-1)
-    else:
-        n = vertex_normals(mesh.positions, mesh.faces, weighting="area")[wedge_vertex]
-        positions, colors, faces, vertex_of = mesh.positions[wedge_vertex], rgb, index, wedge_vertex
-    return SceneGeometry(positions, n, [Draw("triangles", faces)], info=info, colors=colors,
-                         source=Source(mesh, vertex_of, name))
 
 
 @lru_cache(maxsize=8)

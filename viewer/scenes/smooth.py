@@ -29,7 +29,7 @@ from viewer.chart import Chart, Series
 from viewer.params import param
 from viewer.scenes.base import Scene, SceneGeometry, report_progress
 from viewer.scenes.shading import triangle_list_geometry
-from viewer.scenes.simplify import original_mesh
+from viewer.scenes.simplify_input import original_mesh
 from viewer.scenes.subdivision import mesh_key, mesh_param
 
 METHODS = ("none", "laplacian", "taubin", "implicit", "spectral", "explicit")
