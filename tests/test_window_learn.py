@@ -42,3 +42,10 @@ def test_the_caption_shows_over_the_view_while_touring(driven):
     _, r = driven
     assert r["caption_band_change"] > 0.02  # the caption's box at the bottom of the view, gone after "end tour"
     assert r["caption_rest_change"] < 0.001
+
+
+def test_with_the_panel_hidden_the_tour_steps_and_its_caption_shows(driven):
+    _, r = driven
+    assert r["hidden_page_down_steps"]
+    assert r["hidden_caption_band_change"] > 0.02  # the caption over the bottom of the full-width view
+    assert r["hidden_caption_rest_change"] < 0.001

@@ -75,5 +75,23 @@ results["caption_rest_change"] = changed_fraction(touring[: h - 70, x:], ended[:
 xdo("key", "n")
 frames(app, 4)
 results["n_after_tour_toggles_normals"] = app.session.settings.display.normal_vectors != normals_before
+
+# presenting with the panel hidden (H): Page Down steps on, and the caption still shows over the view
+xdo("key", "n")  # the normal vectors off again, as the tour's presets leave them
+frames(app, 2)
+xdo("key", "h")
+frames(app, 4)
+hidden = grab(app, OUT, "hidden")
+xdo("key", "Next")
+frames(app, 4)
+wait_for_build(app)
+results["hidden_page_down_steps"] = on_preset(steps[2])
+presenting = grab(app, OUT, "presenting")
+xdo("key", "p")  # back to the step "hidden" showed, with the tour on
+frames(app, 4)
+wait_for_build(app)
+back = grab(app, OUT, "back")
+results["hidden_caption_band_change"] = changed_fraction(hidden[h - 70:], back[h - 70:])
+results["hidden_caption_rest_change"] = changed_fraction(hidden[: h - 70], back[: h - 70])
 app.release()
 (OUT / "results.json").write_text(json.dumps(results, indent=1))

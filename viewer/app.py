@@ -181,6 +181,8 @@ class App:
             status.frame_ms = frame_ms
             for action in self.panel.draw(session.settings, status, float(h)):
                 session.apply(action)
+        elif session.tour.active:  # presenting with the panel hidden (H): the caption still shows
+            self.panel.lesson.caption_over_view(session.settings.scene, session.settings.params, session.tour, 0.0)
         self.gizmo.operation = self.panel.tree.gizmo_operation
         for action in self.gizmo.draw():
             session.apply(action)
@@ -202,6 +204,8 @@ class App:
         if session.panel_visible:
             self.panel.clear_background(self.gui.cache, (fb_w, fb_h), self._scale())
             self.gui.cache.render(imgui.get_draw_data())  # re-rasterized only when it changed
+        elif session.tour.active:
+            self.gui.cache.render(imgui.get_draw_data())
 
     def _display(self):
         """The display settings to draw with: a quantity this mesh cannot be coloured by is shown

@@ -65,7 +65,7 @@ class LessonPanel:
         while the tour is on, its caption also shows over the bottom of the view (`view_left`:
         where the view starts), for the audience — the window's only: never in a screenshot."""
         if tour.active:
-            self._caption_over_view(scene, params, tour, view_left)
+            self.caption_over_view(scene, params, tour, view_left)
         try:
             lessons = lessons_for(scene, params)
         except LessonError as exc:  # a teacher's edit gone wrong: say where, keep the panel
@@ -93,7 +93,8 @@ class LessonPanel:
             imgui.tree_pop()
         return actions
 
-    def _caption_over_view(self, scene: str, params, tour, view_left: float) -> None:
+    def caption_over_view(self, scene: str, params, tour, view_left: float) -> None:
+        """The tour's step and caption over the bottom of the view (foreground: over the 3D view)."""
         at = tour.position(scene)
         if at is None or not on_step(scene, params, tour):
             return
