@@ -295,13 +295,13 @@ def test_a_click_that_picks_a_node_selects_it_and_other_picks_change_nothing():
 
 def test_coarse_trees_are_the_same_forest_with_simpler_meshes():
     """scenegraph.tree_detail=coarse: node for node the same graph (paths, world transforms),
-    its two shared meshes simpler (16 or 12 triangles a tree instead of 40): the moving view's levels,
+    its two shared meshes simpler (16 or 8 triangles a tree instead of 40): the moving view's levels,
     closed and outward, so back faces may be culled."""
     from geometry.meshcheck import mesh_stats
 
     full = example("forest", trees=400)
     tris = lambda g: sum(len(g.meshes[name].faces) for name in ("trunk", "crown"))  # noqa: E731
-    for detail, n in (("coarse", 16), ("coarsest", 12)):
+    for detail, n in (("coarse", 16), ("coarsest", 8)):
         coarse = example("forest", trees=400, detail=detail)
         assert full.paths() == coarse.paths()
         np.testing.assert_array_equal(full.world_all(), coarse.world_all())

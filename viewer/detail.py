@@ -100,11 +100,11 @@ def _implicit(p) -> list[tuple[object, str]]:
 
 def _scenegraph(p) -> list[tuple[object, str]]:
     # 10,000 instanced trees are vertex work, which fewer pixels do not reduce: simpler shared
-    # meshes for the same nodes (40 -> 16 -> 12 triangles a tree) do, about in proportion
+    # meshes for the same nodes (40 -> 16 -> 8 triangles a tree) do, about in proportion
     if p.example != "forest" or p.file or p.tree_detail != "full":
         return []
     return [(dataclasses.replace(p, tree_detail="coarse"), "coarse trees: 16 triangles of 40"),
-            (dataclasses.replace(p, tree_detail="coarsest"), "coarsest trees: 12 triangles of 40")]
+            (dataclasses.replace(p, tree_detail="coarsest"), "coarsest trees: 8 triangles of 40")]
 
 
 COARSER: dict[str, Callable[[object], list[tuple[object, str]]]] = {

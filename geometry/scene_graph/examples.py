@@ -154,13 +154,22 @@ def pyramid(radius: float) -> TriMesh:
     return TriMesh(p, np.array([[0, 1, 2], [0, 2, 3], [0, 3, 1], [1, 3, 2]]))
 
 
+def spike(radius: float, height: float) -> TriMesh:
+    """A triangular pyramid standing on the ground (z = 0) with its apex at `height`: a trunk in 4 triangles."""
+    a = 2 * np.pi * np.arange(3) / 3
+    p = np.vstack([[0.0, 0.0, height], np.column_stack([radius * np.cos(a), radius * np.sin(a), np.zeros(3)])])
+    return TriMesh(p, np.array([[0, 1, 2], [0, 2, 3], [0, 3, 1], [1, 3, 2]]))
+
+
 def tree_meshes(detail: str) -> tuple[TriMesh, TriMesh]:
     """The forest's trunk and crown, all closed: full 20 + 20 triangles (a hexagonal prism, an
-    icosahedron); coarse 8 + 8 (a triangular prism, an octahedron); coarsest 8 + 4 (a pyramid)."""
+    icosahedron); coarse 8 + 8 (a triangular prism, an octahedron); coarsest 4 + 4 (a spike under a pyramid)."""
     detail = choice(detail, "detail", TREE_DETAILS)
     if detail == "full":
         return prism(6, 0.12, 1.0), icosphere(0, 0.7)
-    return prism(3, 0.12, 1.0), octahedron(0.7) if detail == "coarse" else pyramid(0.7)
+    if detail == "coarse":
+        return prism(3, 0.12, 1.0), octahedron(0.7)
+    return spike(0.12, 1.3), pyramid(0.7)  # the spike reaches the pyramid's base (1.5 - 0.7 / 3)
 
 
 def forest(trees=10_000, seed=0, spacing=2.0, patch=10, detail="full") -> SceneGraph:
@@ -170,7 +179,7 @@ def forest(trees=10_000, seed=0, spacing=2.0, patch=10, detail="full") -> SceneG
     low-poly (an icosahedron on a hexagonal prism: 40 triangles a tree, 400k for 10,000, which a
     software rasterizer draws at frame rate). Patches give hierarchical culling whole blocks to skip.
     `detail` "coarse" or "coarsest" is the same forest, node for node, with simpler shared meshes
-    (16 or 12 triangles a tree, tree_meshes): the levels of detail of the moving view."""
+    (16 or 8 triangles a tree, tree_meshes): the levels of detail of the moving view."""
     n = integer(trees, "trees", 1, MAX_TREES)
     seed = integer(seed, "seed", 0)
     spacing = number(spacing, "spacing")

@@ -54,7 +54,7 @@ class SceneGraphParams:
     trees: int = param(10000, min=1, max=40000, step=100, help="Forest: the number of trees (instances)",
                        visible_when={"example": "forest"})
     tree_detail: str = param("full", choices=TREE_DETAILS, label="tree meshes",
-                             help="Forest: the shared tree meshes, full (40 triangles a tree), coarse (16) or coarsest (12); "
+                             help="Forest: the shared tree meshes, full (40 triangles a tree), coarse (16) or coarsest (8); "
                                   "the window draws coarse ones while the view moves and its frames are slow",
                              visible_when={"example": "forest"})
     bounds: str = param("none", choices=BOUNDS,
