@@ -236,3 +236,18 @@ def test_carried_uvs_are_seen_in_the_picture(capsys, tmp_path):
     # the uv colouring (u red, v green) has whole charts that are
     green = {k: np.mean(p[..., 1] > p[..., 0] + 30) for k, p in pictures.items()}
     assert green["off"] == 0 and green["uv"] > 0.02
+
+
+def test_the_planes_weighting_is_a_setting_of_qem_only():
+    """simplify.weighting: uniform planes (the default) or area-weighted ones give different QEM
+    levels (each its own progressive mesh); Melax has no planes, so it ignores the setting."""
+    base = Settings.default("simplify").with_values("simplify", mesh="spot", error=False)
+    build = lambda s: SimplifyScene().build(s.params).source.get_mesh()  # noqa: E731
+    uniform, area = build(base), build(base.with_values("simplify", weighting="area"))
+    assert uniform.n_faces == area.n_faces and not np.array_equal(uniform.positions, area.positions)
+    melax = base.with_values("simplify", method="melax")
+    assert np.array_equal(build(melax).positions, build(melax.with_values("simplify", weighting="area")).positions)
+    from viewer.params import specs
+
+    spec = next(s for s in specs(type(base.params)) if s.name == "weighting")
+    assert spec.applies(base.params) and not spec.applies(melax.params)  # the panel shows it for QEM

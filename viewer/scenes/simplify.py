@@ -24,12 +24,13 @@ from geometry.quantities import Quantity
 from geometry.sections import grid_sections
 from geometry.errors import GeometryError
 from geometry.simplification import ProgressiveMesh, simplify, topology_report
+from geometry.simplification.qem import WEIGHTINGS
 from geometry.surface_distance import surface_distance
 from viewer.colormap import sample
 from viewer.params import param
 from viewer.scenes.base import Draw, Lines, Scene, SceneGeometry, Source, report_progress
 from viewer.scenes.shading import triangle_list_geometry
-from viewer.scenes.simplify_input import original_mesh, uv_geometry, with_file_normals, with_uvs
+from viewer.scenes.simplify_input import original_mesh, qem_options, uv_geometry, with_file_normals, with_uvs
 from viewer.scenes.subdivision import mesh_key, mesh_param
 
 METHODS = ("qem", "melax", "clustering")
@@ -49,6 +50,9 @@ class SimplifyParams:
                              "vertex clustering on a grid (Rossignac & Borrel 1993)")
     keep: float = param(0.1, min=0.001, max=1.0, step=0.005, help="Fraction of the faces kept",
                         visible_when={"method": COLLAPSE})
+    weighting: str = param("uniform", choices=WEIGHTINGS, label="plane weights",
+                           help="QEM: each face's plane counts once (uniform: the smaller Hausdorff error here) "
+                                "or by its area (the smaller RMS error)", visible_when={"method": "qem"})
     lod: int = param(0, min=0, max=MAX_LOD, step=1, label="LOD faces",
                      help="The level of the progressive mesh shown, in faces (0: keep x the faces); moves "
                           "through the stored collapses without simplifying again", visible_when={"method": COLLAPSE})
@@ -91,9 +95,9 @@ def input_report(name: str, stamp: float):
 
 
 @lru_cache(maxsize=4)
-def progressive(name: str, stamp: float, method: str) -> ProgressiveMesh:
+def progressive(name: str, stamp: float, method: str, weighting: str = "uniform") -> ProgressiveMesh:
     """The collapse sequence of (mesh, method), computed once (the LOD slider reads it)."""
-    return ProgressiveMesh(original_mesh(name, stamp), method)
+    return ProgressiveMesh(original_mesh(name, stamp), method, **qem_options(method, weighting))
 
 
 @lru_cache(maxsize=16)
@@ -115,7 +119,7 @@ def error_to_original(name: str, stamp: float, key: tuple, result: TriMesh):
     return _errors[k]
 
 
-_lod_ranges: dict[tuple, tuple[int, int]] = {}  # (mesh, method) -> (M0 faces, Mn faces), once built
+_lod_ranges: dict[tuple, tuple[int, int]] = {}  # (mesh, method, weighting) -> (M0 faces, Mn faces), once built
 
 
 def _edges(mesh: TriMesh) -> np.ndarray:
@@ -229,9 +233,9 @@ class SimplifyScene(Scene):
     @staticmethod
     def slider(p: SimplifyParams, key: str):
         """The LOD slider spans the progressive mesh's levels, M0 to Mn faces, once it is built."""
-        if key != "lod" or (p.mesh, p.method) not in _lod_ranges:
+        if key != "lod" or (p.mesh, p.method, p.weighting) not in _lod_ranges:
             return None
-        lo, hi = _lod_ranges[(p.mesh, p.method)]
+        lo, hi = _lod_ranges[(p.mesh, p.method, p.weighting)]
         return hi, f"(M0 {lo:,} … Mn {hi:,})"
 
     def build(self, p: SimplifyParams) -> SceneGeometry:
@@ -248,8 +252,8 @@ class SimplifyScene(Scene):
                                    label=f"clustering cells ({p.grid})", show_hidden=False))
         else:
             report_progress(0, 2, "step")
-            pm = progressive(name, stamp, p.method)
-            _lod_ranges[(p.mesh, p.method)] = (pm.n_min_faces, pm.n_max_faces)
+            pm = progressive(name, stamp, p.method, p.weighting)
+            _lod_ranges[(p.mesh, p.method, p.weighting)] = (pm.n_min_faces, pm.n_max_faces)
             target = p.lod if p.lod > 0 else max(1, int(round(p.keep * original.n_faces)))
             target = min(max(target, pm.n_min_faces), pm.n_max_faces)
             result = pm.level(target)
@@ -259,7 +263,7 @@ class SimplifyScene(Scene):
                 result = TriMesh(morph.at(p.morph), morph.faces)
                 info["geomorph"] = f"{p.morph:g} of the way from the {coarse:,}-face level to this one"
             s = pm.steps_for(target)
-            key = (p.method, s)
+            key = (p.method, p.weighting, s)
             counts = pm.record.counts()
             info["collapses"] = f"{s:,} of {pm.n_steps:,} (level {target:,} faces; M0 has {pm.n_min_faces:,})"
             info["each interior collapse"] = "-1 V, -3 E, -2 F: χ unchanged"
@@ -279,8 +283,8 @@ class SimplifyScene(Scene):
             if p.normals == "file":
                 raise GeometryError("simplify.attributes=uv draws vertex or facet normals; with simplify.normals=file "
                                     "valid here: off")
-            result, uv_values, uv_index = with_uvs(name, stamp, p.method, result.n_faces)
-            key = (p.method, "uv", result.n_faces)
+            result, uv_values, uv_index = with_uvs(name, stamp, p.method, result.n_faces, p.weighting)
+            key = (p.method, p.weighting, "uv", result.n_faces)
             lines = []  # the next collapse and the heatmap are the progressive mesh level's, not this mesh's
             for k in ("next collapse", "geomorph"):
                 info.pop(k, None)
@@ -310,7 +314,7 @@ class SimplifyScene(Scene):
             if p.method == "clustering":
                 raise GeometryError("simplify.normals=file: the collapse methods (qem, melax) carry the file's "
                                     "normals; clustering does not; valid here: vertex, facet")
-            result, carried = with_file_normals(name, stamp, p.method, result.n_faces)
+            result, carried = with_file_normals(name, stamp, p.method, result.n_faces, p.weighting)
             geometry = SceneGeometry(result.positions, carried, [Draw("triangles", result.faces)], info=info,
                                      source=Source(result, name=f"{Path(name).stem}-{p.method}-{result.n_faces}"))
             info["normals"] = "the file's, carried through the collapses (interpolated)"

@@ -41,12 +41,18 @@ def file_normals(name: str, stamp: float) -> np.ndarray:
     return z_up(normals) if up_axis(name, "y") == "y" else normals
 
 
+def qem_options(method: str, weighting: str) -> dict:
+    """The decimation options of the scene's settings: the planes' weighting is QEM's alone."""
+    return {"weighting": weighting} if method == "qem" else {}
+
+
 @lru_cache(maxsize=16)
-def with_file_normals(name: str, stamp: float, method: str, target: int):
+def with_file_normals(name: str, stamp: float, method: str, target: int, weighting: str = "uniform"):
     """(mesh, its carried unit normals): decimate() carries the file's normals through every
     collapse, interpolated at the kept vertex's new place along the edge (Garland & Heckbert 1998
     extend the quadrics with attributes instead; interpolation is what the course can check)."""
-    d = decimate(original_mesh(name, stamp), method, target, attributes={"normal": file_normals(name, stamp)})
+    d = decimate(original_mesh(name, stamp), method, target, attributes={"normal": file_normals(name, stamp)},
+                 **qem_options(method, weighting))
     n = d.attributes["normal"]
     return d.mesh, n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-30)
 
@@ -70,12 +76,13 @@ def file_uvs(name: str, stamp: float) -> tuple[np.ndarray, np.ndarray]:
 
 
 @lru_cache(maxsize=16)
-def with_uvs(name: str, stamp: float, method: str, target: int):
+def with_uvs(name: str, stamp: float, method: str, target: int, weighting: str = "uniform"):
     """(mesh, uv values (W, 2), index (F, 3)): decimate() carries the file's UVs per corner,
     each corner interpolated on its side of any seam, and QEM keeps the seams by penalty planes
     (geometry/simplification/wedges.py); so this mesh is simplified again, not a level of the
     progressive mesh."""
-    d = decimate(original_mesh(name, stamp), method, target, corner_attributes={"uv": file_uvs(name, stamp)})
+    d = decimate(original_mesh(name, stamp), method, target, corner_attributes={"uv": file_uvs(name, stamp)},
+                 **qem_options(method, weighting))
     values, index = d.corner_attributes["uv"]
     return d.mesh, values, index
 
