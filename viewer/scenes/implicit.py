@@ -124,7 +124,10 @@ class ImplicitScene(Scene):
         if p.view == "mesh":
             mesh = _mesh(key, p.resolution, p.mesher)
             info.update(_mesh_info(mesh, p.resolution, p.mesher))
-            g = triangle_list_geometry(mesh.positions, mesh.faces, "vertex", "area", info=info,
+            # dual contouring's point is the sharp CSG edge: vertex normals averaged across it
+            # would shade it round again, so its faces keep their own (facet) normals
+            normals = "facet" if p.mesher == "dual-contouring" else "vertex"
+            g = triangle_list_geometry(mesh.positions, mesh.faces, normals, "area", info=info,
                                        name=f"implicit-{p.example}")
             g.frame = np.array([lo, hi])  # as the raymarched view: switching views keeps the camera
             return g
