@@ -317,7 +317,8 @@ def test_the_moving_forest_draws_coarse_trees_and_other_examples_have_no_such_le
     from viewer.detail import COARSER
 
     p = Settings.default("scenegraph").with_values("scenegraph", example="forest").params
-    (coarse, label), (coarsest, _) = COARSER["scenegraph"](p)
+    (coarse, label), (coarsest, _), (half, _) = COARSER["scenegraph"](p)
+    assert (half.tree_detail, half.tree_fraction) == ("coarsest", 0.5)
     assert (coarse.tree_detail, coarsest.tree_detail) == ("coarse", "coarsest") and "16" in label
     assert COARSER["scenegraph"](Settings.default("scenegraph").params) == []  # the table: nothing coarser
     built = SCENES["scenegraph"]().build(dataclasses.replace(coarse, trees=400))
@@ -351,3 +352,34 @@ def test_back_faces_are_skipped_only_where_no_one_can_see_them(offscreen):
     open_box.add_mesh("lid", TriMesh(np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0.0]]), np.array([[0, 1, 2]])))
     open_box.add("lid", mesh="lid")
     assert not closed_surfaces(open_box, open_box.world_all(), layout(open_box))
+
+
+def test_a_share_of_the_trees_drawn_keeps_whole_trees_spread_over_the_forest(offscreen):
+    """scenegraph.tree_fraction (the moving view's last rung): a seeded shuffle of the instances,
+    the same for the trunks' and the crowns' draws, so a prefix keeps whole trees; spread over the
+    forest (each quarter of it keeps about its share); the picture and the stats say so."""
+    from viewer.instancing import InstanceBuffers
+
+    s = Settings.default("scenegraph").with_values("scenegraph", example="forest", trees=900, tree_fraction=0.5)
+    geometry = SCENES["scenegraph"]().build(s.params)
+    assert geometry.info["trees drawn"] == "50%, spread evenly"
+    buffers = InstanceBuffers(offscreen.ctx, geometry.instances)
+    try:
+        assert buffers.counts == [450, 450]
+        graph = example("forest", trees=900)
+        trees = [graph.parents[buffers.nodes[k][:450]] for k in range(2)]
+        np.testing.assert_array_equal(np.sort(trees[0]), np.sort(trees[1]))  # whole trees, trunk and crown
+        kept = np.array([int(graph.name(t).split("_")[1]) for t in trees[0]])
+        quarter = np.bincount((kept % 30 >= 15) * 2 + (kept // 30 >= 15), minlength=4)
+        assert (np.abs(quarter - 450 / 4) < 40).all(), quarter  # no corner of the forest left bare
+    finally:
+        buffers.release()
+    full = Settings.default("scenegraph").with_values("scenegraph", example="forest", trees=900)
+    from viewer.detail import COARSER
+
+    *_, (half, label) = COARSER["scenegraph"](full.params)
+    assert half.tree_fraction == 0.5 and "half" in label
+    small = lambda x: x.with_values("render", width=96, height=96, samples=0)  # noqa: E731
+    from imagecompare import compare
+
+    assert not compare(offscreen.render(small(s))[0], offscreen.render(small(full))[0]).matches

@@ -104,7 +104,9 @@ def _scenegraph(p) -> list[tuple[object, str]]:
     if p.example != "forest" or p.file or p.tree_detail != "full":
         return []
     return [(dataclasses.replace(p, tree_detail="coarse"), "coarse trees: 16 triangles of 40"),
-            (dataclasses.replace(p, tree_detail="coarsest"), "coarsest trees: 8 triangles of 40")]
+            (dataclasses.replace(p, tree_detail="coarsest"), "coarsest trees: 8 triangles of 40")] + (
+        [(dataclasses.replace(p, tree_detail="coarsest", tree_fraction=0.5), "coarsest trees, half of them drawn")]
+        if p.instancing and p.tree_fraction == 1.0 else [])
 
 
 COARSER: dict[str, Callable[[object], list[tuple[object, str]]]] = {

@@ -14,12 +14,24 @@ from viewer.scenes.base import Instances
 FLOATS = 16 + 9 + 3 + 1  # mat4, its normal matrix (mat3), colour, first face (an int's bits in a float slot)
 
 
+def spread_order(k: int) -> np.ndarray:
+    """A permutation of range(k) whose every prefix is spread evenly over it: a seeded shuffle,
+    so the first m of k instances drawn are a random one in k / m, not the first rows of the
+    forest (a low-discrepancy sequence over the row-major index showed stripes of the rows).
+    Draws of equal length get the same order, so a tree's trunk and crown (the same j-th
+    instance of their draws) are kept or dropped together."""
+    return np.random.default_rng(k).permutation(k)
+
+
 class InstanceBuffers:
     def __init__(self, ctx: moderngl.Context, instances: Instances):
         self.instances = instances
         self.rows: list[np.ndarray] = []
-        for models, colors, first in zip(instances.models, instances.colors, instances.first_face):
+        self.nodes: list[np.ndarray] = []  # each row's node, in the rows' (spread) order
+        for models, colors, first, nodes in zip(instances.models, instances.colors, instances.first_face,
+                                                instances.nodes):
             k = len(models)
+            order = spread_order(k) if instances.fraction < 1.0 else np.arange(k)
             row = np.empty((k, FLOATS), np.float32)
             m = np.asarray(models, np.float64)
             row[:, :16] = m.transpose(0, 2, 1).reshape(k, 16)  # column-major, as GLSL reads a mat4
@@ -27,7 +39,8 @@ class InstanceBuffers:
             row[:, 16:25] = np.linalg.inv(m[:, :3, :3]).reshape(k, 9)
             row[:, 25:28] = colors
             row[:, 28] = np.asarray(first, np.int32).view(np.float32)
-            self.rows.append(row)
+            self.rows.append(row[order])
+            self.nodes.append(np.asarray(nodes)[order])
         self.buffers = [ctx.buffer(reserve=max(row.nbytes, 4)) for row in self.rows]
         self.counts = [0] * len(self.rows)
         self.stats: dict = {}
@@ -36,7 +49,9 @@ class InstanceBuffers:
     def show(self, visible: np.ndarray | None) -> None:
         """Upload the instances of the nodes `visible` (an (N,) mask; None: all) to draw next."""
         for k, (row, buffer) in enumerate(zip(self.rows, self.buffers)):
-            keep = row if visible is None else row[visible[self.instances.nodes[k]]]
+            keep = row if visible is None else row[visible[self.nodes[k]]]
+            if self.instances.fraction < 1.0:  # a spread prefix of the visible ones
+                keep = keep[: int(np.ceil(len(keep) * self.instances.fraction))]
             if len(keep):
                 buffer.write(keep.tobytes())
             self.counts[k] = len(keep)

@@ -158,6 +158,9 @@ class Instances:
     world_faces: Callable[[], np.ndarray]  # the world mesh's faces (F, 3), made on first use (a pick)
     # per frame, (view, proj) -> (visible (N,) bool over nodes, stats): a view-frustum cull; None: all
     cull: Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, dict]] | None = None
+    # the share of each draw's instances drawn (a level of detail for the moving view): the
+    # instances are ordered so that every prefix is spread evenly over them, and a prefix is drawn
+    fraction: float = 1.0
 
 
 @dataclass

@@ -57,6 +57,10 @@ class SceneGraphParams:
                              help="Forest: the shared tree meshes, full (40 triangles a tree), coarse (16) or coarsest (8); "
                                   "the window draws coarse ones while the view moves and its frames are slow",
                              visible_when={"example": "forest"})
+    tree_fraction: float = param(1.0, min=0.05, max=1.0, step=0.05, label="trees drawn",
+                                 help="Forest, instanced: the share of the trees drawn, spread evenly over the "
+                                      "forest; the window draws half while the view moves and frames are slow",
+                                 visible_when={"example": "forest", "instancing": True})
     bounds: str = param("none", choices=BOUNDS,
                         help="Each subtree's bounding box (or sphere), the smallest enclosing its children's, "
                              "coloured by depth")
@@ -197,6 +201,9 @@ class SceneGraphScene(Scene):
             "triangles in the world": f"{graph.n_triangles():,}",
             "drawing": (f"instanced: {len(geometry.draws)} meshes, each drawn once per node" if p.instancing
                         else "one world-space mesh")})
+        if p.example == "forest" and not p.file and p.tree_fraction < 1.0 and geometry.instances is not None:
+            geometry.instances.fraction = p.tree_fraction  # a spread share of the instances (viewer/instancing.py)
+            geometry.info["trees drawn"] = f"{p.tree_fraction:.0%}, spread evenly"
         geometry.frame = frame_points(graph)
         if edited:
             geometry.info["edited"] = ", ".join(graph.path(i) for i in edited)
