@@ -219,3 +219,4 @@ def test_a_broken_lesson_shows_its_error_and_keeps_the_panel(gui, monkeypatch, t
     ui = Driver(gui, Session(Settings.default("sphere")))
     assert "header:learn" not in ui.panel.item_rects  # the error line instead of the section
     assert "sphere.latitudes" in ui.panel.item_rects  # and every other widget as before
+

@@ -64,16 +64,28 @@ def test_every_question_sets_up_a_scene_that_builds(scene, lesson):
         assert geometry is not None, f"{lesson.path}:{q.line}"
 
 
+def unknown_settings(text: str) -> list[tuple[str, int]]:
+    """(`section.key`, line) of every setting the text names that does not exist; a word before a
+    dot counts as a section only when it is a scene's or a shared section's name (not sphere.obj)."""
+    out = []
+    for m in re.finditer(r"\b([a-z][a-z0-9_]*)\.([a-z][a-z0-9_]*)\b", text):
+        section, name = m.groups()
+        if section not in SECTIONS or name in FILE_SUFFIXES:
+            continue
+        cls = SCENES[section].Params if section in SCENES else SHARED[section]
+        if name not in {s.name for s in specs(cls)}:
+            out.append((f"{section}.{name}", text[:m.start()].count("\n") + 1))
+    return sorted(set(out))
+
+
 @pytest.mark.parametrize("path", ALL_FILES, ids=lambda p: str(p.relative_to(LESSONS)))
 def test_settings_the_text_mentions_exist(path):
-    text = path.read_text(encoding="utf-8")
-    mentioned = {(f"{a}.{b}", text[:m.start()].count("\n") + 1)
-                 for m in re.finditer(r"\b([a-z][a-z0-9_]*)\.([a-z][a-z0-9_]*)\b", text)
-                 for a, b in [m.groups()] if a in SECTIONS and b not in FILE_SUFFIXES}
-    for key, line in sorted(mentioned):
-        section, name = key.split(".")
-        cls = SCENES[section].Params if section in SCENES else SHARED[section]
-        assert name in {s.name for s in specs(cls)}, f"{path}:{line}: {key} is no setting"
+    assert unknown_settings(path.read_text(encoding="utf-8")) == [], path
+
+
+def test_the_settings_check_can_fail():
+    text = "Set `sphere.latitudes`, then sphere.nope and\n`display.wirefame`; sphere.obj is a file, bunny.x no section."
+    assert unknown_settings(text) == [("display.wirefame", 2), ("sphere.nope", 1)]
 
 
 @pytest.mark.parametrize("path", ALL_FILES, ids=lambda p: str(p.relative_to(LESSONS)))
@@ -154,7 +166,6 @@ def test_parse_reads_questions_and_tour():
     assert lesson.questions[0].answer.strip() == "Because."
     assert [(s.preset, s.caption) for s in lesson.tour] == [("strips", "the first caption"), ("list", "the second")]
     assert lesson.caption("list") == "the second" and lesson.caption("facet") is None
-    assert ("sphere.layout", 2) in lesson.references
 
 
 @pytest.mark.parametrize("text,where", [

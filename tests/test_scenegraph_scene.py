@@ -173,7 +173,7 @@ def test_selection_shows_path_matrices_and_bounds():
     graph, _, _ = base_graph(_params())
     arm = graph.find("lampArm")
     assert np.allclose(g.tree["selected"]["parent_world"] @ graph.local_matrix(arm), g.tree["selected"]["world"])
-    assert any(row[4] for row in g.tree["rows"])
+    assert g.info["selected"] in [row[2] for row in g.tree["rows"]]  # its row is listed
 
 
 @pytest.mark.parametrize("values, words", [
@@ -282,7 +282,7 @@ def test_the_tree_lists_the_first_rows_and_the_way_to_a_deep_selection_in_order(
     naive = [int(i) for k, i in enumerate(order) if k < TREE_ROWS or int(i) in keep]  # the plain walk
     assert [r[2] for r in rows["rows"]] == [graph.path(i) for i in naive]
     assert rows["hidden"] == graph.n_nodes - len(naive) > 0
-    assert [r[2] for r in rows["rows"] if r[4]] == [graph.path(selected)]
+    assert rows["selected"]["path"] == graph.path(selected) in [r[2] for r in rows["rows"]]
 
 
 def test_a_click_that_picks_a_node_selects_it_and_other_picks_change_nothing():

@@ -111,11 +111,19 @@ def test_the_stats_measure_internal_consistency():
     assert "max |Δh| = 0 %" not in moved and "mean" in moved
 
 
-def test_scaling_each_tile_by_its_own_peak_would_break_the_seam():
-    """Why one peak for both: the raw tiles meet exactly, but each divided by its own peak does not."""
+def test_both_tiles_are_scaled_by_one_peak():
+    """One peak for the pair, as the shared edge needs: the tile holding the pair's highest point
+    reaches `height`, the other stays below it (each scaled by its own peak, both would reach it
+    and their shared edge would step)."""
     from geometry import terrain
 
-    a = terrain.generate("fbm", 5, H=0.7, seed=1, tile=(0, 0))
-    b = terrain.generate("fbm", 5, H=0.7, seed=1, tile=(1, 0))
-    assert np.array_equal(a[:, -1], b[:, 0])
-    assert not np.array_equal(a[:, -1] / np.abs(a).max(), b[:, 0] / np.abs(b).max())
+    p = Settings.default("terrain").with_values("terrain", algorithm="fbm", tiles=2, size=5).params
+    n = 33
+    z = TerrainScene().build(p).positions[: 2 * n * n, 2].reshape(2, n * n)
+    raw = [terrain.generate("fbm", 5, tile=(t, 0), H=p.roughness, seed=p.seed, octaves=p.octaves,
+                            lacunarity=p.lacunarity, frequency=p.frequency) for t in (0, 1)]
+    peaks = [float(np.abs(r).max()) for r in raw]
+    assert peaks[0] != peaks[1]
+    high = int(np.argmax(peaks))
+    assert np.abs(z[high]).max() == pytest.approx(p.height, rel=1e-6)
+    assert np.abs(z[1 - high]).max() == pytest.approx(p.height * peaks[1 - high] / peaks[high], rel=1e-5)

@@ -20,6 +20,7 @@ from geometry.implicit import edit
 from geometry.implicit.sdf import PRIMITIVES
 from viewer.actions import Action, ActionKind
 from viewer.scenes.implicit import tree_of
+from viewer.tree_rows import draw_tree_rows
 
 SECTION = "implicit"
 ERROR = (0.85, 0.25, 0.2, 1.0)
@@ -85,36 +86,11 @@ class ImplicitPanel:
         rows = edit.rows(tree)
         imgui.begin_child("csg", (0.0, min(12, len(rows) + 1) * imgui.get_frame_height_with_spacing()),
                           imgui.ChildFlags_.borders | imgui.ChildFlags_.resize_y)
-        pushed = 0
-        hide_below: int | None = None
-        for depth, path, label, has_children in rows:
-            if hide_below is not None and depth > hide_below:
-                continue  # inside a folded node
-            hide_below = None
-            while pushed > depth:
-                imgui.tree_pop()
-                pushed -= 1
-            flags = (imgui.TreeNodeFlags_.open_on_arrow | imgui.TreeNodeFlags_.span_avail_width
-                     | imgui.TreeNodeFlags_.default_open)
-            if not has_children:
-                flags |= imgui.TreeNodeFlags_.leaf | imgui.TreeNodeFlags_.no_tree_push_on_open
-            if path == self._shown:
-                flags |= imgui.TreeNodeFlags_.selected
-            opened = imgui.tree_node_ex(f"{label}##{path}", flags)
-            self._remember(f"implicit.row:{path}")
-            if imgui.is_item_clicked() and not imgui.is_item_toggled_open():
-                self.selected = self._shown = path
-                self.error = None
-            if imgui.is_item_hovered():
-                imgui.set_tooltip(path)
-            if has_children:
-                if opened:
-                    pushed += 1
-                else:
-                    hide_below = depth
-        while pushed > 0:
-            imgui.tree_pop()
-            pushed -= 1
+        clicked = draw_tree_rows(((depth, label, path, kids) for depth, path, label, kids in rows), self._shown,
+                            self._remember, "implicit.row")
+        if clicked is not None:
+            self.selected = self._shown = clicked
+            self.error = None
         imgui.end_child()
 
     def _apply(self, fn, tree: dict, *args) -> list[Action]:

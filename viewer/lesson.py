@@ -24,7 +24,7 @@ The parsing is strict: a malformed question or tour line is an error naming the 
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
@@ -67,7 +67,6 @@ class Lesson:
     body: str  # Markdown, the title included
     questions: tuple[Question, ...] = ()
     tour: tuple[TourStep, ...] = ()
-    references: tuple[tuple[str, int], ...] = field(default=())  # (`section.key`, line) mentioned
 
     def caption(self, preset: str) -> str | None:
         return next((s.caption for s in self.tour if s.preset == preset), None)
@@ -123,7 +122,7 @@ def parse(text: str, path: Path = Path("<lesson>")) -> Lesson:
     body = "\n".join(lines[:sections.get(QUESTIONS, sections.get(TOUR, len(lines)))]).strip() + "\n"
     questions = _questions(lines, sections, path)
     tour = _tour(lines, sections, path)
-    return Lesson(path, title, body, questions, tour, _references(lines))
+    return Lesson(path, title, body, questions, tour)
 
 
 def _split(lines: list[str], path: Path) -> dict[str, int]:
@@ -198,15 +197,6 @@ def _tour(lines, sections, path) -> tuple[TourStep, ...]:
             raise LessonError(f"{path}:{i + 1}: a tour line is '- PRESET: caption', not {line.strip()[:60]!r}")
         steps.append(TourStep(m.group(1), m.group(2).strip(), i + 1))
     return tuple(steps)
-
-
-# `section.key` in backquotes: how the lessons name a setting (checked against the parameters)
-_REFERENCE = re.compile(r"`([a-z][a-z0-9_]*)\.([a-z][a-z0-9_]*)(?:=[^`]*)?`")
-
-
-def _references(lines: list[str]) -> tuple[tuple[str, int], ...]:
-    return tuple((f"{m.group(1)}.{m.group(2)}", i + 1) for i, line in enumerate(lines)
-                 for m in _REFERENCE.finditer(line))
 
 
 def plain_text(markdown: str) -> str:

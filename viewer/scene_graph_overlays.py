@@ -108,7 +108,7 @@ def local_trs(graph: SceneGraph, node: int) -> tuple:
 
 
 def tree_rows(graph: SceneGraph, selected: int | None) -> dict:
-    """The panel's tree: rows (depth, name, path, has children, selected) depth first, at most
+    """The panel's tree: rows (depth, name, path, has children) depth first, at most
     TREE_ROWS of them (the selected node and its ancestors always in), how many were left out,
     and the selected node's path, local translation, rotation (XYZ degrees) and scale, and its
     and its parent's world matrices, for the editor and the gizmo."""
@@ -117,7 +117,7 @@ def tree_rows(graph: SceneGraph, selected: int | None) -> dict:
     # the first TREE_ROWS in depth-first order and the way to the selection, in that order: a
     # forest's 30,000 nodes are never walked one by one in Python
     shown = np.union1d(np.arange(min(TREE_ROWS, len(order))), position[np.asarray(keep, np.int64)])
-    rows = [(int(graph.depth[i]), graph.name(i), graph.path(i), bool(graph.children(i)), i == selected)
+    rows = [(int(graph.depth[i]), graph.name(i), graph.path(i), bool(graph.children(i)))
             for i in (int(order[k]) for k in shown)]
     chosen = None
     if selected is not None:

@@ -176,19 +176,16 @@ class Session:
         self.status.error = None
 
     def apply_preset(self, name: str) -> None:
-        """One of the current scene's presets, as the gallery shows it: the scene's parameters are
-        its defaults with the preset's values; of the shared sections, the keys any preset of this
-        scene sets go back to their defaults unless this one sets them (so "wireframe" then
-        "facet" is not a facet wireframe); the camera stays."""
-        scene = SCENES[self.settings.scene]
+        """One of the current scene's presets, as the gallery shows it (see _with_preset)."""
+        self.apply_setup(name)
+
+    def apply_setup(self, preset: str, assignments: tuple[str, ...] = ()) -> None:
+        """A preset (or the scene as it is: "current") with `--set` assignments on top, all or
+        nothing: a lesson question's scene, and apply_preset's."""
         try:
-            preset = Settings.preset(self.settings.scene, name)  # an unknown name: the error lists them
-            settings = dataclasses.replace(self.settings, params=preset.params)
-            for section in (s for s in SHARED if s != "camera"):
-                touched = {k for values in scene.presets.values() for k in values.get(section, {})}
-                if touched:
-                    settings = settings.with_values(section, **{k: getattr(preset.section(section), k)
-                                                                for k in touched})
+            settings = self.settings if preset == "current" else self._with_preset(preset)
+            for assignment in assignments:
+                settings = settings.with_override(assignment)
         except TesseraError as exc:
             self.status.error = str(exc)
             return
@@ -196,24 +193,18 @@ class Session:
         self._scene_changed()
         self.status.error = None
 
-    def apply_setup(self, preset: str, assignments: tuple[str, ...] = ()) -> None:
-        """A lesson question's scene: a preset (or the scene as it is: "current") with `--set`
-        assignments on top, all or nothing."""
-        before = self.settings
-        if preset != "current":
-            self.apply_preset(preset)
-            if self.status.error:
-                return
-        try:
-            settings = self.settings
-            for assignment in assignments:
-                settings = settings.with_override(assignment)
-        except TesseraError as exc:
-            self.settings = before
-            self.status.error = str(exc)
-            return
-        self.settings = settings
-        self._scene_changed()
+    def _with_preset(self, name: str) -> Settings:
+        """The scene's parameters are its defaults with the preset's values; of the shared
+        sections, the keys any preset of this scene sets go back to their defaults unless this one
+        sets them (so "wireframe" then "facet" is not a facet wireframe); the camera stays."""
+        scene = SCENES[self.settings.scene]
+        preset = Settings.preset(self.settings.scene, name)  # an unknown name: the error lists them
+        settings = dataclasses.replace(self.settings, params=preset.params)
+        for section in (s for s in SHARED if s != "camera"):
+            touched = {k for values in scene.presets.values() for k in values.get(section, {})}
+            if touched:
+                settings = settings.with_values(section, **{k: getattr(preset.section(section), k) for k in touched})
+        return settings
 
     def toggle(self, key: str) -> None:
         """Flip a display switch (wireframe, normal vectors, strip colors)."""

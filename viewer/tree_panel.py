@@ -12,6 +12,7 @@ from imgui_bundle import imgui
 
 from viewer.actions import Action, ActionKind
 from viewer.node_edits import parse_edits, set_edit
+from viewer.tree_rows import draw_tree_rows
 
 SECTION = "scenegraph"
 GIZMO_OPERATIONS = ("translate", "rotate", "scale", "off")
@@ -59,40 +60,15 @@ class TreePanel:
         reveal = path is not None and path != self._opened_for
         self._opened_for = path
         actions: list[Action] = []
-        pushed = 0
-        hide_below: int | None = None
         imgui.begin_child("tree", (0.0, min(12, len(rows) + 1) * imgui.get_frame_height_with_spacing()),
                           imgui.ChildFlags_.borders | imgui.ChildFlags_.resize_y)
-        for depth, name, row_path, has_children, is_selected in rows:
-            if hide_below is not None and depth > hide_below:
-                continue  # inside a folded node
-            hide_below = None
-            while pushed > depth:
-                imgui.tree_pop()
-                pushed -= 1
-            flags = imgui.TreeNodeFlags_.open_on_arrow | imgui.TreeNodeFlags_.span_avail_width
-            if not has_children:
-                flags |= imgui.TreeNodeFlags_.leaf | imgui.TreeNodeFlags_.no_tree_push_on_open
-            if is_selected:
-                flags |= imgui.TreeNodeFlags_.selected
-            if depth == 0 or len(rows) <= OPEN_ALL:
-                flags |= imgui.TreeNodeFlags_.default_open  # a small graph opens whole: the course's paths at a glance
-            if reveal and has_children and path is not None and (path + "/").startswith(row_path + "/"):
-                imgui.set_next_item_open(True)  # a node picked in the view: open the way to it
-            opened = imgui.tree_node_ex(f"{name}##{row_path}", flags)
-            self._remember(f"tree:{row_path}")
-            if imgui.is_item_clicked() and not imgui.is_item_toggled_open():
-                actions.append(Action(ActionKind.SET, SECTION, "node", row_path))
-            if imgui.is_item_hovered():
-                imgui.set_tooltip(row_path)
-            if has_children:
-                if opened:
-                    pushed += 1
-                else:
-                    hide_below = depth
-        while pushed > 0:
-            imgui.tree_pop()
-            pushed -= 1
+        # a small graph opens whole: the course's paths at a glance; a node picked in the view
+        # opens the way to it, once
+        clicked = draw_tree_rows(rows, path, self._remember, "tree",
+                            open_row=lambda depth: depth == 0 or len(rows) <= OPEN_ALL,
+                            reveal=path if reveal else None)
+        if clicked is not None:
+            actions.append(Action(ActionKind.SET, SECTION, "node", clicked))
         if hidden:
             imgui.text_disabled(f"... and {hidden:,} more nodes (select one by path or in the view)")
         imgui.end_child()

@@ -115,13 +115,18 @@ def _short(entry: str, most: int = 40) -> str:
     return text if len(text) <= most else text[: most - 4] + "...'"
 
 
+def _entries(text: str, key: str):
+    """The non-empty '; '-separated entries of a list setting, each with the words an error about
+    it starts with (the key, the entry's number and the entry, cut short)."""
+    for k, entry in enumerate(e.strip() for e in text.split(";")):
+        if entry:
+            yield f"{key} entry {k + 1} ({_short(entry)})", entry
+
+
 def parse_moved(text: str, shape) -> dict[tuple[int, int, int], np.ndarray]:
     """deform.moved: 'i,j,k: x,y,z; ...' -> {(i, j, k): position}; errors name the entry."""
     out = {}
-    for k, entry in enumerate(e.strip() for e in text.split(";")):
-        if not entry:
-            continue
-        where = f"deform.moved entry {k + 1} ({_short(entry)})"
+    for where, entry in _entries(text, "deform.moved"):
         index, colon, xyz = entry.partition(":")
         try:
             ijk = tuple(int(v) for v in index.split(","))
@@ -141,10 +146,7 @@ def parse_regions(text: str, key: str, n_vertices: int) -> list[tuple[int, float
     """deform.fixed / deform.handles: 'vertex:radius; ...' -> [(vertex, radius)]; errors name the
     key and the entry, and say what is valid."""
     out = []
-    for k, entry in enumerate(e.strip() for e in text.split(";")):
-        if not entry:
-            continue
-        where = f"{key} entry {k + 1} ({_short(entry)})"
+    for where, entry in _entries(text, key):
         vertex, colon, radius = entry.partition(":")
         try:
             v, r = int(vertex), float(radius)
@@ -160,8 +162,8 @@ def parse_regions(text: str, key: str, n_vertices: int) -> list[tuple[int, float
 
 
 def _has_regions(text: str) -> bool:
-    """Whether a region setting has an entry (the rule parse_regions skips empty ones by)."""
-    return any(e.strip() for e in text.split(";"))
+    """Whether a region setting has an entry (parse_regions' entries)."""
+    return any(True for _ in _entries(text, ""))
 
 
 def _key(p: DeformParams) -> tuple:
