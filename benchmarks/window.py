@@ -89,7 +89,7 @@ def still_s(app) -> float:
     return float("nan")
 
 
-def panel_ms(app, frames: int, cached: bool) -> float:
+def panel_ms(app, frames: int, cached: bool) -> tuple[float, str]:
     from imgui_bundle import imgui
 
     w, h = app.window.size
@@ -107,7 +107,7 @@ def panel_ms(app, frames: int, cached: bool) -> float:
         sink.render(imgui.get_draw_data())
         app.ctx.finish()
         times.append(time.perf_counter() - t)
-    return float(np.median(times[2:]) * 1e3)
+    return float(np.median(times[2:]) * 1e3), app.gui.cache.path if cached else "direct"
 
 
 def main() -> None:
@@ -170,13 +170,13 @@ def run(frames: int, rounds: int, only) -> None:
             settle(app)
             moving, rung = orbit_ms(app, frames)
             still = still_s(app)
-            row = {"full": full, "moving": moving, "still": still,
-                   "direct": panel_ms(app, frames // 3, cached=False), "cached": panel_ms(app, frames // 3, cached=True)}
+            (direct, _), (cached, path) = panel_ms(app, frames // 3, cached=False), panel_ms(app, frames // 3, cached=True)
+            row = {"full": full, "moving": moving, "still": still, "direct": direct, "cached": cached}
             best = {k: min(v, best.get(k, v)) for k, v in row.items()}
         for k in worst:
             worst[k] = max(worst[k], best[k])
         print(f"{name:<12} {label:<15} {best['full']:>8.2f} {best['moving']:>8.2f} {best['still']:>8.2f} "
-              f"{best['direct']:>7.2f} {best['cached']:>7.2f}  {rung}", flush=True)
+              f"{best['direct']:>7.2f} {best['cached']:>7.2f}  {rung}; panel {path}", flush=True)
     print(f"worst: moving {worst['moving']:.2f} ms (target <= 16.7), still {worst['still']:.2f} s (target <= 0.5), "
           f"panel cached {worst['cached']:.2f} ms (target <= 1)")
     app.release()

@@ -14,6 +14,7 @@ import glfw
 from imgui_bundle import imgui
 
 from viewer import orbit
+from viewer.back_buffer import back_buffer_kept
 from viewer.builder import BuildFailed, SceneBuilder
 from viewer.errors import TesseraError
 from viewer.gpu import GpuMesh
@@ -71,6 +72,9 @@ class App:
         # only for a backend that says so
         imgui.get_io().backend_flags |= imgui.BackendFlags_.has_mouse_cursors
         self.gui = ImguiRenderer(self.ctx)
+        # an unchanged panel is then left as it is in the window (panel_cache.py)
+        self.gui.cache.keeps_back_buffer = back_buffer_kept(self.ctx, window.swap_buffers)
+        self._panel_column = None  # (framebuffer size, panel width) the window's panel column was drawn at
         self.input = ImguiInput()
         self.panel = Panel(ui_scale=max(glfw.get_window_content_scale(window._window)))
         self.renderer = Renderer(self.ctx)
@@ -201,6 +205,10 @@ class App:
             self.view.draw(self.ctx.screen, self.mesh, self._display(), session.settings.camera,
                            self.view_viewport(), session.samples, now, marks, marks_key, session.on_screen)
         self.ctx.screen.use()
+        column = ((fb_w, fb_h), self.view_viewport()[0]) if session.panel_visible else None
+        if column != self._panel_column:  # resized, or the view drew over the column: copy it again
+            self._panel_column = column
+            self.gui.cache.lost()
         if session.panel_visible:
             self.panel.clear_background(self.gui.cache, (fb_w, fb_h), self._scale())
             self.gui.cache.render(imgui.get_draw_data())  # re-rasterized only when it changed

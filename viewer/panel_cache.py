@@ -14,6 +14,8 @@ framebuffer size and any texture imgui updated - and:
                                     on top would only add to the frame)
   the same as the frame before      drawn once more into the image, then copied
   the same for longer               copied
+  the same as what the window shows kept: nothing drawn, when the window's back buffer keeps its
+                                    pixels through a swap (back_buffer.py; llvmpipe's does)
 
 The image is the panel's opaque background fill with imgui's lists drawn over it, as in the
 window: the copy is pixel for pixel what drawing straight gives. Only draw data that stays
@@ -38,8 +40,11 @@ class PanelCache:
         self._fills: list[tuple] = []
         self._last = None  # the content of the last frame
         self._cached = None  # the content the image holds
+        self._on_screen = None  # the content the window's panel column holds (kept mode), None: unknown
+        # whether the window's back buffer keeps the last frame (back_buffer.py): the App sets it
+        self.keeps_back_buffer = False
         self._fbo: moderngl.Framebuffer | None = None
-        self.path = ""  # how the last render() drew: "direct", "redrawn" or "copied" (tests, the benchmark)
+        self.path = ""  # how the last render() drew: "direct", "redrawn", "copied" or "kept" (tests, the benchmark)
 
     def fill(self, rect: tuple[int, int, int, int], color) -> None:
         """As ImguiRenderer.fill, into the cached image (Panel.clear_background calls it)."""
@@ -55,8 +60,13 @@ class PanelCache:
         last, self._last = self._last, content
         if content is None or content != last:
             self._draw(fills, draw_data)
+            self._on_screen = content
             self.path = "direct"
             return
+        if self.keeps_back_buffer and content == self._on_screen:
+            self.path = "kept"  # its pixels are still in the window's back buffer
+            return
+        self._on_screen = content
         if content != self._cached:
             size = fills[0][0][2:]
             if self._fbo is None or self._fbo.size != size:
@@ -70,6 +80,11 @@ class PanelCache:
         else:
             self.path = "copied"
         self.ctx.copy_framebuffer(screen, self._fbo)  # from the lower-left corner: the fill's rectangle
+
+    def lost(self) -> None:
+        """The window's panel column was drawn over (the panel hidden, the window resized): the
+        next unchanged panel is copied again."""
+        self._on_screen = None
 
     def _draw(self, fills, draw_data) -> None:
         for rect, color in fills:
