@@ -151,4 +151,7 @@ CASES = {
     "spot-cage-cc-2": Case("subdivision", "spot-cage-cc", {"subdivision": {"level": 1}}),
     "octahedron-butterfly-2": Case("subdivision", "octahedron-butterfly", {"subdivision": {"scheme": "loop"}}),
     "octahedron-sqrt3-2": Case("subdivision", "octahedron-sqrt3", {"subdivision": {"level": 1}}),
+    # the file's normals carried per corner (wedges): blub's flat facets stay flat; averaged per
+    # vertex (the twin) they would shade smooth
+    "simplify-file-normals": Case("simplify", "blub-file-normals", {"simplify": {"normals": "vertex"}}),
 }

@@ -138,30 +138,38 @@ def test_the_geomorph_runs_from_the_coarser_level_to_this_one():
 
 def test_the_file_s_normals_are_carried_through_the_collapses():
     """bob's OBJ has a normal per vertex: untouched vertices keep the file's exactly, and the
-    carried normals stay close to the simplified surface's own (mean angle to its area-weighted
-    vertex normals), where an unrelated field would not."""
+    carried normals (per corner: one wedge per vertex here) stay close to the simplified surface's
+    own (mean angle to its area-weighted vertex normals), where an unrelated field would not."""
     from geometry.normals import vertex_normals
-    from viewer.scenes.simplify_input import file_normals, with_file_normals
+    from viewer.scenes.simplify_input import file_normals, with_corner_attributes
 
     original = original_mesh("bob", 0.0)
-    mesh, carried = with_file_normals("bob", 0.0, "qem", original.n_faces // 10)
+    mesh, carried = with_corner_attributes("bob", 0.0, "qem", original.n_faces // 10, "uniform", ("normal",))
+    values, index = carried["normal"]
+    assert len(values) == mesh.n_vertices
+    per_vertex = np.zeros((mesh.n_vertices, 3))
+    per_vertex[mesh.faces] = values[index]
     g = SimplifyScene().build(Settings.preset("simplify", "bob-file-normals").params)
     assert "carried" in g.info["normals"]
     own = vertex_normals(mesh.positions, mesh.faces, weighting="area")
-    angle = np.degrees(np.arccos(np.clip((own * carried).sum(axis=1), -1, 1)))
+    angle = np.degrees(np.arccos(np.clip((own * per_vertex).sum(axis=1), -1, 1)))
     assert angle.mean() < 10 and np.median(angle) < 6
     # the vertices no collapse touched keep the file's normal exactly
     from geometry.simplification import decimate
 
-    full = file_normals("bob", 0.0)
-    light = decimate(original, "qem", int(original.n_faces * 0.95), attributes={"normal": full})
+    file_values, file_index = file_normals("bob", 0.0)
+    light = decimate(original, "qem", int(original.n_faces * 0.95),
+                     corner_attributes={"normal": (file_values, file_index)})
     touched = np.union1d(light.record.kept, light.record.removed)
     untouched = ~np.isin(light.vertex_ids, touched)
     assert untouched.sum() > 1000
-    assert np.array_equal(light.attributes["normal"][untouched], full[light.vertex_ids[untouched]])
-    d = decimate(original, "qem", original.n_faces // 10, attributes={"normal": full})
-    assert np.allclose(carried, d.attributes["normal"] / np.linalg.norm(d.attributes["normal"], axis=1, keepdims=True))
-    shuffled = np.roll(carried, 7, axis=0)
+    full = np.zeros((original.n_vertices, 3))
+    full[original.faces] = file_values[file_index]
+    lv, li = light.corner_attributes["normal"]
+    at = np.zeros((light.mesh.n_vertices, 3))
+    at[light.mesh.faces] = lv[li]
+    assert np.array_equal(at[untouched], full[light.vertex_ids[untouched]])
+    shuffled = np.roll(per_vertex, 7, axis=0)
     assert np.degrees(np.arccos(np.clip((own * shuffled).sum(axis=1), -1, 1))).mean() > 30
     assert np.allclose(np.linalg.norm(full, axis=1), 1)
 
@@ -210,7 +218,6 @@ def test_carried_uvs_colour_the_wedges_and_keep_spot_s_seams():
 
 @pytest.mark.parametrize("extra, message", [
     (["--set", "simplify.method=clustering"], "clustering does not; valid here: off"),
-    (["--set", "simplify.normals=file", "--set", "simplify.mesh=bob"], "with simplify.normals=file valid here: off"),
     (["--set", "simplify.mesh=bunny"], "no v/vt"),
     (["--set", "simplify.mesh=cube"], "'cube' is built in and has no texture coordinates; valid here: off"),
 ])

@@ -35,14 +35,18 @@ from ..errors import GeometryError
 
 
 def check_corner_attributes(corner_attributes, faces: np.ndarray) -> dict:
-    """{name: (values (K, d) float64, index (F, 3) int64)}, checked against the mesh's faces."""
+    """{name: (values (K, d) float64, index (F, 3) int64, penalty)}, checked against the mesh's faces.
+    An attribute is (values, index), or (values, index, False) where its seams need no penalty
+    planes: a split normal marks a crease the faces' own planes already keep, and a file that
+    splits every normal (flat shading) would otherwise pin every edge."""
     out = {}
     for name, pair in (corner_attributes or {}).items():
         try:
-            values, index = pair
+            values, index, *penalty = pair
+            [penalty] = penalty or [True]
         except (TypeError, ValueError):
             raise GeometryError(f"corner attribute {name!r} must be a pair (values (K, d), index (F, 3) into "
-                                "values)") from None
+                                "values), or that and False for seams without penalty planes") from None
         values = np.array(values, dtype=np.float64)
         if values.ndim == 1:
             values = values[:, None]
@@ -54,7 +58,7 @@ def check_corner_attributes(corner_attributes, faces: np.ndarray) -> dict:
             bad = int(np.flatnonzero((index.reshape(-1) < 0) | (index.reshape(-1) >= len(values)))[0])
             raise GeometryError(f"corner attribute {name!r}: corner {bad} (face {bad // 3}) names value "
                                 f"{int(index.reshape(-1)[bad])}, valid 0..{len(values) - 1}")
-        out[name] = (values, index.astype(np.int64))
+        out[name] = (values, index.astype(np.int64), bool(penalty))
     return out
 
 
@@ -87,12 +91,14 @@ def _across(faces: np.ndarray):
 class Chart(NamedTuple):
     """A corner attribute with its charts: values (K, d), index (F, 3) into them, twin (F, 3)
     the face across each edge where both faces carry the same values at both ends (-1 at a
-    boundary or a seam), seam (F, 3) whether the edge is a seam (an interior edge that is not)."""
+    boundary or a seam), seam (F, 3) whether the edge is a seam (an interior edge that is not),
+    penalty whether QEM keeps its seams by penalty planes (seam_edges)."""
 
     values: np.ndarray
     index: np.ndarray
     twin: np.ndarray
     seam: np.ndarray
+    penalty: bool = True
 
 
 def charts(faces: np.ndarray, attributes: dict) -> dict:
@@ -101,23 +107,24 @@ def charts(faces: np.ndarray, attributes: dict) -> dict:
         return {}
     g, d, found = _across(faces)
     out = {}
-    for name, (values, index) in attributes.items():
+    for name, (values, index, *penalty) in attributes.items():
         _, canon = np.unique(values, axis=0, return_inverse=True)
         k = canon.reshape(-1)[index]  # equal values, equal ids: a file may repeat a vt
         # edge c of f meets edge d of g: corner c of f is corner d + 1 of g, corner c + 1 is corner d
         same = found & (k == k[g, (d + 1) % 3]) & (np.roll(k, -1, axis=1) == k[g, d])
-        out[name] = Chart(values, index, np.where(same, g, -1), found & ~same)
+        out[name] = Chart(values, index, np.where(same, g, -1), found & ~same, *penalty)
     return out
 
 
 def seam_edges(faces: np.ndarray, attributes: dict) -> tuple[np.ndarray, np.ndarray]:
     """((S, 2) vertex pairs, (S,) face): the seam edges of any of the corner attributes (charts
-    of them), once from each side. QEM gives them penalty planes as it does boundaries (Hoppe
-    1999 keeps discontinuities so), so a seam stays where its two charts meet instead of one
-    chart's faces spreading over the other."""
+    of them) that ask for penalty planes, once from each side. QEM gives them penalty planes as
+    it does boundaries (Hoppe 1999 keeps discontinuities so), so a seam stays where its two charts
+    meet instead of one chart's faces spreading over the other."""
     seam = np.zeros(faces.shape, dtype=bool)
     for chart in attributes.values():
-        seam |= chart.seam
+        if chart.penalty:
+            seam |= chart.seam
     f, c = np.nonzero(seam)
     return np.column_stack([faces[f, c], faces[f, (c + 1) % 3]]).astype(np.int32), f.astype(np.int32)
 
@@ -228,7 +235,7 @@ def carry_corner_attributes(positions0: np.ndarray, faces0: np.ndarray, rep: np.
     nb_start = np.searchsorted(v_of, np.arange(nv_out + 1))
     corner_vertex = out_faces.reshape(-1)
     carried = {}
-    for name, (values, index, twin, _) in attributes.items():
+    for name, (values, index, twin, *_) in attributes.items():
         per_corner = _carry(positions0, faces0, values, index, twin, alive, out_faces, out_positions, nb_start,
                             nb_faces)
         # corners of one vertex with one value share a wedge

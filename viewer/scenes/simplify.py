@@ -6,7 +6,8 @@ error to the original measured (Hausdorff and RMS, by sampling).
 
 Melax and QEM run once per (mesh, method) as a progressive mesh (Hoppe 1996); `simplify.lod`
 then picks a level of it, a prefix of its buffers: moving the slider re-simplifies nothing.
-`simplify.attributes=uv` colours the result by the OBJ file's UVs carried per corner (wedges).
+`simplify.attributes=uv` colours the result by the OBJ file's UVs and `simplify.normals=file` lights
+it by the file's normals, both carried per corner with their seams and creases kept (wedges, Hoppe 1999).
 """
 
 from __future__ import annotations
@@ -22,15 +23,15 @@ from geometry.mesh import TriMesh
 from geometry.normals import vertex_normals
 from geometry.quantities import Quantity
 from geometry.sections import grid_sections
-from geometry.errors import GeometryError
 from geometry.simplification import ProgressiveMesh, simplify, topology_report
 from geometry.simplification.qem import WEIGHTINGS
 from geometry.surface_distance import surface_distance
 from viewer.colormap import sample
 from viewer.params import param
-from viewer.scenes.base import Draw, Lines, Scene, SceneGeometry, Source, report_progress
+from viewer.scenes.base import Draw, Lines, Scene, SceneGeometry, report_progress
 from viewer.scenes.shading import triangle_list_geometry
-from viewer.scenes.simplify_input import original_mesh, qem_options, uv_geometry, with_file_normals, with_uvs
+from viewer.scenes.simplify_input import (carried_info, carried_names, check_carried, original_mesh, qem_options,
+                                          wedge_geometry, with_corner_attributes)
 from viewer.scenes.subdivision import mesh_key, mesh_param
 
 METHODS = ("qem", "melax", "clustering")
@@ -82,7 +83,7 @@ class SimplifyParams:
     error: bool = param(True, help="Measure the Hausdorff and RMS distance to the original (sampling both surfaces)")
     normals: str = param("vertex", choices=("vertex", "facet", "file"),
                          help="Averaged vertex normals, facet normals, or the OBJ file's own normals carried "
-                              "through the collapses (melax, qem: interpolated along each collapsed edge)")
+                              "per corner through the collapses (melax, qem: wedges, Hoppe 1999; creases kept)")
     attributes: str = param("off", choices=("off", "uv"), label="carried attributes",
                             help="uv: colour the result by the OBJ file's texture coordinates (u red, v green), "
                                  "carried per corner through the collapses with their seams kept (wedges, "
@@ -219,8 +220,10 @@ class SimplifyScene(Scene):
         "lod-4000": {"simplify": {"lod": 4000}},
         "beside": {"simplify": {"keep": 0.03, "original": "beside"}},
         "geomorph": {"simplify": {"lod": 300, "morph": 0.3}},
-        # bob's own normals (its OBJ has vn), interpolated through the collapses
+        # bob's own normals (its OBJ has vn), interpolated per corner through the collapses
         "bob-file-normals": {"simplify": {"mesh": "bob", "keep": 0.05, "normals": "file"}},
+        # blub's file has a normal per face (flat shading): carried per corner, its facets stay flat
+        "blub-file-normals": {"simplify": {"mesh": "blub", "keep": 0.05, "normals": "file"}},
         "spot-uv": {"simplify": {"mesh": "spot", "keep": 0.1, "attributes": "uv"}},  # per-corner UVs, seams kept
     }
 
@@ -240,6 +243,8 @@ class SimplifyScene(Scene):
 
     def build(self, p: SimplifyParams) -> SceneGeometry:
         name, stamp = mesh_key(p.mesh)
+        carry = carried_names(p.attributes, p.normals)  # per-corner attributes of the file (wedges)
+        check_carried(p.method, carry)
         original = original_mesh(name, stamp)
         info = {"original V / F": f"{original.n_vertices:,} / {original.n_faces:,}"}
         lines: list[Lines] = []
@@ -276,21 +281,14 @@ class SimplifyScene(Scene):
                 if seg is not None:
                     lines.append(Lines(seg, "lines", NEXT_COLOR, 4.0, label=f"next collapse (cost {nxt.cost:.3g})"))
                 info["next collapse"] = f"vertex {nxt.removed} onto {nxt.kept}, cost {nxt.cost:.4g}"
-        if p.attributes == "uv":
-            if p.method == "clustering":
-                raise GeometryError("simplify.attributes=uv: the collapse methods (qem, melax) carry the file's UVs; "
-                                    "clustering does not; valid here: off")
-            if p.normals == "file":
-                raise GeometryError("simplify.attributes=uv draws vertex or facet normals; with simplify.normals=file "
-                                    "valid here: off")
-            result, uv_values, uv_index = with_uvs(name, stamp, p.method, result.n_faces, p.weighting)
-            key = (p.method, p.weighting, "uv", result.n_faces)
+        if carry:
+            result, carried = with_corner_attributes(name, stamp, p.method, result.n_faces, p.weighting, carry)
+            key = (p.method, p.weighting, carry, result.n_faces)
             lines = []  # the next collapse and the heatmap are the progressive mesh level's, not this mesh's
             for k in ("next collapse", "geomorph"):
                 info.pop(k, None)
-            info["attributes"] = (f"the file's UVs per corner: {len(uv_values):,} wedges on {result.n_vertices:,} "
-                                  "vertices, seams kept (simplified again with the seams' penalty planes)")
-        if p.method == "clustering" or p.attributes == "uv":
+            info["attributes"] = carried_info(result, carried)
+        if p.method == "clustering" or carry:
             report = topology_report(result)
         else:
             # collapses under the link condition keep the topology: the input's report with the
@@ -306,22 +304,15 @@ class SimplifyScene(Scene):
             report_progress(1, 2, "step")
             d = error_to_original(name, stamp, key, result)
             info["Hausdorff / RMS"] = f"{d.hausdorff:.3g} / {d.rms:.3g} of the bounding-box diagonal"
-        if p.attributes == "uv":
-            geometry = uv_geometry(result, uv_values, uv_index, p.normals, info,
-                                   f"{Path(name).stem}-{p.method}-{result.n_faces}-uv")
-            info["normals"] = f"{p.normals}, on the welded mesh"
-        elif p.normals == "file":
-            if p.method == "clustering":
-                raise GeometryError("simplify.normals=file: the collapse methods (qem, melax) carry the file's "
-                                    "normals; clustering does not; valid here: vertex, facet")
-            result, carried = with_file_normals(name, stamp, p.method, result.n_faces, p.weighting)
-            geometry = SceneGeometry(result.positions, carried, [Draw("triangles", result.faces)], info=info,
-                                     source=Source(result, name=f"{Path(name).stem}-{p.method}-{result.n_faces}"))
-            info["normals"] = "the file's, carried through the collapses (interpolated)"
+        if carry:
+            geometry = wedge_geometry(result, carried, p.normals, info,
+                                      f"{Path(name).stem}-{p.method}-{result.n_faces}-{'-'.join(carry)}")
+            info["normals"] = ("the file's, carried per corner through the collapses (wedges, interpolated, "
+                               "creases kept)" if p.normals == "file" else f"{p.normals}, on the welded mesh")
         else:
             geometry = triangle_list_geometry(result.positions, result.faces, p.normals, "area", info=info,
                                               source=result, name=f"{Path(name).stem}-{p.method}-{result.n_faces}")
-        if p.method in COLLAPSE and p.attributes == "off":
+        if p.method in COLLAPSE and not carry:
             geometry.source.quantities = partial(collapse_costs, pm, target, result.n_vertices)
         if p.original == "overlay":
             lines.append(Lines(_edges(original), "lines", ORIGINAL_COLOR, 1.0, label="original edges", show_hidden=False))

@@ -1,7 +1,7 @@
 """The simplify scene's input: the mesh to simplify, read once, and what its OBJ file carries
-through the collapses - its normals per vertex (simplify.normals=file) and its texture coordinates
-per corner (simplify.attributes=uv: Hoppe 1999's wedges, geometry/simplification/wedges.py),
-drawn coloured by them."""
+through the collapses, per corner with its seams kept (Hoppe 1999's wedges,
+geometry/simplification/wedges.py): its normals (simplify.normals=file, so a crease stays sharp)
+and its texture coordinates (simplify.attributes=uv, drawn as colours), one or both at once."""
 
 from __future__ import annotations
 
@@ -25,81 +25,128 @@ def original_mesh(name: str, stamp: float) -> TriMesh:
     return mesh if isinstance(mesh, TriMesh) else mesh.to_trimesh()
 
 
-@lru_cache(maxsize=8)
-def file_normals(name: str, stamp: float) -> np.ndarray:
-    """(V, 3) the OBJ file's normals per vertex, turned as the mesh is (z up): the unit sum of the
-    normals its corners name (the file's own where they agree; a crease's are averaged)."""
-    path = mesh_file(name, "simplify.normals=file")
-    obj = read_obj(path)
-    has = obj.face_normals >= 0
-    if not has.all():
-        raise GeometryError(f"simplify.normals=file: {path} has corners without normals (no v//vn); "
-                            "valid here: vertex, facet")
-    summed = np.zeros((len(obj.positions), 3))
-    np.add.at(summed, obj.face_vertices, obj.normals[obj.face_normals])
-    normals = summed / np.maximum(np.linalg.norm(summed, axis=1, keepdims=True), 1e-30)
-    return z_up(normals) if up_axis(name, "y") == "y" else normals
-
-
 def qem_options(method: str, weighting: str) -> dict:
     """The decimation options of the scene's settings: the planes' weighting is QEM's alone."""
     return {"weighting": weighting} if method == "qem" else {}
 
 
-@lru_cache(maxsize=16)
-def with_file_normals(name: str, stamp: float, method: str, target: int, weighting: str = "uniform"):
-    """(mesh, its carried unit normals): decimate() carries the file's normals through every
-    collapse, interpolated at the kept vertex's new place along the edge (Garland & Heckbert 1998
-    extend the quadrics with attributes instead; interpolation is what the course can check)."""
-    d = decimate(original_mesh(name, stamp), method, target, attributes={"normal": file_normals(name, stamp)},
-                 **qem_options(method, weighting))
-    n = d.attributes["normal"]
-    return d.mesh, n / np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-30)
+CARRIED = {"uv": "simplify.attributes=uv", "normal": "simplify.normals=file"}  # attribute -> the setting asking
+_VALID = {"uv": "off", "normal": "vertex, facet"}  # what else those settings take
+_WHAT = {"uv": "texture coordinates", "normal": "normals"}
+_SHORT = {"uv": "UVs", "normal": "normals"}  # as the stats and the messages say them
+
+
+def carried_names(attributes: str, normals: str) -> tuple[str, ...]:
+    """The corner attributes the settings ask to carry, in a fixed order (the cache's key)."""
+    return ("uv",) * (attributes == "uv") + ("normal",) * (normals == "file")
+
+
+def check_carried(method: str, names: tuple[str, ...]) -> None:
+    """Clustering merges cells, not edges: only the collapse methods carry corner attributes."""
+    if names and method == "clustering":
+        raise GeometryError(f"{CARRIED[names[0]]}: the collapse methods (qem, melax) carry the file's "
+                            f"{_SHORT[names[0]]}; clustering does not; valid here: {_VALID[names[0]]}")
+
+
+def _file_corners(name: str, stamp: float, attr: str, table: str, missing: str):
+    """(the OBJ file, (F, 3) index into its `table` values per corner of the mesh's triangles), corner
+    by corner as the triangulation takes them; a file without them, or triangulated otherwise, is refused."""
+    if name in BUILT_IN and name not in ASSETS:
+        raise GeometryError(f"{CARRIED[attr]}: {name!r} is built in and has no {_WHAT[attr]}; "
+                            f"valid here: {_VALID[attr]}")
+    path = mesh_file(name, CARRIED[attr])
+    obj = read_obj(path)
+    corners = obj.to_polymesh().triangulate_corners()
+    index = getattr(obj, table)[corners]
+    problem = (f"has corners without {_WHAT[attr]} ({missing})" if (index < 0).any() else
+               "triangulates differently from the mesh shown"
+               if not np.array_equal(obj.face_vertices[corners], original_mesh(name, stamp).faces) else None)
+    if problem:
+        raise GeometryError(f"{CARRIED[attr]}: {path} {problem}; valid here: {_VALID[attr]}")
+    return obj, index
 
 
 @lru_cache(maxsize=8)
 def file_uvs(name: str, stamp: float) -> tuple[np.ndarray, np.ndarray]:
-    """The OBJ file's texture coordinates per corner of the mesh's triangles: (values (T, 2),
-    index (F, 3)), corner by corner as the triangulation takes them."""
-    if name in BUILT_IN and name not in ASSETS:
-        raise GeometryError(f"simplify.attributes=uv: {name!r} is built in and has no texture coordinates; valid here: off")
-    path = mesh_file(name, "simplify.attributes=uv")
-    obj = read_obj(path)
-    corners = obj.to_polymesh().triangulate_corners()
-    vt = obj.face_texcoords[corners]
-    problem = ("has corners without texture coordinates (no v/vt)" if (vt < 0).any() else
-               "triangulates differently from the mesh shown"
-               if not np.array_equal(obj.face_vertices[corners], original_mesh(name, stamp).faces) else None)
-    if problem:
-        raise GeometryError(f"simplify.attributes=uv: {path} {problem}; valid here: off")
-    return obj.texcoords[:, :2], vt
+    """The OBJ file's texture coordinates per corner of the mesh's triangles: (values (T, 2), index (F, 3))."""
+    obj, index = _file_corners(name, stamp, "uv", "face_texcoords", "no v/vt")
+    return obj.texcoords[:, :2], index
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    return v / np.maximum(np.linalg.norm(v, axis=1, keepdims=True), 1e-30)
+
+
+@lru_cache(maxsize=8)
+def file_normals(name: str, stamp: float) -> tuple[np.ndarray, np.ndarray]:
+    """The OBJ file's normals per corner of the mesh's triangles: (unit values (N, 3), turned as the
+    mesh is (z up), index (F, 3)); a crease is a vertex whose corners name different normals."""
+    obj, index = _file_corners(name, stamp, "normal", "face_normals", "no v//vn")
+    normals = _unit(obj.normals)  # a file's vn need not be unit; interpolation wants them so
+    return (z_up(normals) if up_axis(name, "y") == "y" else normals), index
 
 
 @lru_cache(maxsize=16)
-def with_uvs(name: str, stamp: float, method: str, target: int, weighting: str = "uniform"):
-    """(mesh, uv values (W, 2), index (F, 3)): decimate() carries the file's UVs per corner,
-    each corner interpolated on its side of any seam, and QEM keeps the seams by penalty planes
-    (geometry/simplification/wedges.py); so this mesh is simplified again, not a level of the
-    progressive mesh."""
-    d = decimate(original_mesh(name, stamp), method, target, corner_attributes={"uv": file_uvs(name, stamp)},
+def with_corner_attributes(name: str, stamp: float, method: str, target: int, weighting: str = "uniform",
+                           names: tuple[str, ...] = ("uv",)):
+    """(mesh, {name: (values (W, d), index (F, 3))}): one decimate() carries each named attribute
+    per corner, interpolated on its side of any seam or crease (Hoppe 1999's wedges,
+    geometry/simplification/wedges.py). QEM keeps the UV seams by penalty planes, so with uvs this
+    mesh is simplified again, not a level of the progressive mesh. The normals' creases get none:
+    where the surface folds, its faces' planes keep the crease already, and a flat-shaded file
+    (blub: a normal per face) would have every edge pinned and the shape lost. Carried normals are
+    renormalized: an interpolated unit vector is shorter."""
+    attributes = {"uv": lambda: file_uvs(name, stamp), "normal": lambda: (*file_normals(name, stamp), False)}
+    d = decimate(original_mesh(name, stamp), method, target, corner_attributes={k: attributes[k]() for k in names},
                  **qem_options(method, weighting))
-    values, index = d.corner_attributes["uv"]
-    return d.mesh, values, index
+    carried = dict(d.corner_attributes)
+    if "normal" in carried:
+        values, index = carried["normal"]
+        carried["normal"] = (_unit(values), index)
+    return d.mesh, carried
 
 
-def uv_geometry(mesh: TriMesh, values: np.ndarray, index: np.ndarray, normals: str, info: dict, name: str):
-    """One drawn vertex per wedge (per corner for facet normals), coloured by its uv: a seam
-    shows as a change of colour along an edge, an average across it would blur it."""
-    lo, hi = values.min(axis=0), values.max(axis=0)
-    rgb = np.column_stack([np.clip((values - lo) / np.where(hi > lo, hi - lo, 1.0), 0, 1), np.full(len(values), 0.35)])
-    wedge_vertex = np.zeros(len(values), dtype=np.int64)
-    wedge_vertex[index.reshape(-1)] = mesh.faces.reshape(-1)
+def with_uvs(name: str, stamp: float, method: str, target: int, weighting: str = "uniform"):
+    """(mesh, uv values (W, 2), index (F, 3)): with_corner_attributes for the UVs alone."""
+    mesh, carried = with_corner_attributes(name, stamp, method, target, weighting, ("uv",))
+    return (mesh, *carried["uv"])
+
+
+def carried_info(mesh: TriMesh, carried: dict) -> str:
+    """The stats' line: how many wedges each attribute has on how many vertices."""
+    parts = [f"{_SHORT[k]} {len(values):,}" for k, (values, _) in carried.items()]
+    kept = "seams kept (simplified again with their penalty planes)" if "uv" in carried else "creases kept"
+    return f"the file's {' and '.join(_SHORT[k] for k in carried)} per corner: wedges {', '.join(parts)} on " \
+           f"{mesh.n_vertices:,} vertices, {kept}"
+
+
+def wedge_geometry(mesh: TriMesh, carried: dict, normals: str, info: dict, name: str) -> SceneGeometry:
+    """One drawn vertex per distinct (vertex, uv wedge, normal wedge) of the corners (per corner for
+    facet normals): coloured by the carried uv, lit by the carried normal (normals=file) or the
+    welded mesh's own. A seam or a crease shows as a change of colour or light along an edge; an
+    average across it would blur it."""
+    corners = mesh.faces.reshape(-1)
+    names = list(carried)
+    if normals == "facet":
+        chosen, faces = np.arange(len(corners)), np.arange(len(corners)).reshape(-1, 3)
+    else:
+        key = np.column_stack([corners] + [carried[k][1].reshape(-1) for k in names])
+        _, chosen, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
+        faces = inverse.reshape(-1, 3)
+    vertex_of = corners[chosen]
     if normals == "facet":
         n = np.repeat(face_normals(mesh.positions, mesh.faces), 3, axis=0)
-        positions, colors = mesh.positions[mesh.faces].reshape(-1, 3), rgb[index].reshape(-1, 3)
-        faces, vertex_of = np.arange(3 * mesh.n_faces).reshape(-1, 3), mesh.faces.reshape(-1)
+    elif normals == "file":
+        values, index = carried["normal"]
+        n = values[index.reshape(-1)[chosen]]
     else:
-        n = vertex_normals(mesh.positions, mesh.faces, weighting="area")[wedge_vertex]
-        positions, colors, faces, vertex_of = mesh.positions[wedge_vertex], rgb, index, wedge_vertex
-    return SceneGeometry(positions, n, [Draw("triangles", faces)], info=info, colors=colors,
+        n = vertex_normals(mesh.positions, mesh.faces, weighting="area")[vertex_of]
+    colors = None
+    if "uv" in carried:
+        values, index = carried["uv"]
+        lo, hi = values.min(axis=0), values.max(axis=0)
+        rgb = np.column_stack([np.clip((values - lo) / np.where(hi > lo, hi - lo, 1.0), 0, 1),
+                               np.full(len(values), 0.35)])
+        colors = rgb[index.reshape(-1)[chosen]]
+    return SceneGeometry(mesh.positions[vertex_of], n, [Draw("triangles", faces)], info=info, colors=colors,
                          source=Source(mesh, vertex_of, name))
