@@ -225,3 +225,31 @@ def test_file_normals_refuse_what_they_cannot_carry_in_one_line(values, message)
     with pytest.raises(GeometryError) as err:
         _build(**values)
     assert message in str(err.value) and "\n" not in str(err.value)
+
+
+def test_same_triangles_sees_through_the_numbering_and_not_past_a_flip():
+    from geometry.mesh import TriMesh
+    from geometry.primitives import icosphere
+    from viewer.scenes.simplify_input import same_triangles
+
+    m = icosphere(2)
+    perm = np.random.default_rng(3).permutation(m.n_vertices)
+    inverse = np.argsort(perm)
+    renumbered = TriMesh(m.positions[perm], np.roll(inverse[m.faces], 1, axis=1)[::-1])
+    assert same_triangles(m, renumbered)
+    flipped = m.faces.copy()
+    flipped[5] = flipped[5, ::-1]
+    assert not same_triangles(m, TriMesh(m.positions, flipped))
+
+
+def test_normals_alone_keep_the_level_s_next_collapse_and_heatmap_uvs_do_not():
+    """Normals add no penalty planes, so the carried mesh is the progressive mesh's level and its
+    overlays still apply; UV seams change the collapses, and the overlays are dropped."""
+    import dataclasses
+
+    bob = Settings.preset("simplify", "bob-file-normals").params
+    normals = SimplifyScene().build(dataclasses.replace(bob, edge_costs=True, next_collapse=True))
+    assert "next collapse" in normals.info and any("next collapse" in (ln.label or "") for ln in normals.lines)
+    assert any("cheapest" in (ln.label or "") for ln in normals.lines)
+    uv = SimplifyScene().build(dataclasses.replace(Settings.preset("simplify", "spot-uv").params, next_collapse=True))
+    assert "next collapse" not in uv.info and not any("next collapse" in (ln.label or "") for ln in uv.lines)

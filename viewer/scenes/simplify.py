@@ -31,7 +31,7 @@ from viewer.params import param
 from viewer.scenes.base import Draw, Lines, Scene, SceneGeometry, report_progress
 from viewer.scenes.shading import triangle_list_geometry
 from viewer.scenes.simplify_input import (carried_info, carried_names, check_carried, original_mesh, qem_options,
-                                          wedge_geometry, with_corner_attributes)
+                                          same_triangles, wedge_geometry, with_corner_attributes)
 from viewer.scenes.subdivision import mesh_key, mesh_param
 
 METHODS = ("qem", "melax", "clustering")
@@ -281,12 +281,17 @@ class SimplifyScene(Scene):
                 if seg is not None:
                     lines.append(Lines(seg, "lines", NEXT_COLOR, 4.0, label=f"next collapse (cost {nxt.cost:.3g})"))
                 info["next collapse"] = f"vertex {nxt.removed} onto {nxt.kept}, cost {nxt.cost:.4g}"
+        level = result
         if carry:
             result, carried = with_corner_attributes(name, stamp, p.method, result.n_faces, p.weighting, carry)
             key = (p.method, p.weighting, carry, result.n_faces)
-            lines = []  # the next collapse and the heatmap are the progressive mesh level's, not this mesh's
-            for k in ("next collapse", "geomorph"):
-                info.pop(k, None)
+            # normals alone add no penalty planes: the same collapses, so the level's mesh, whose
+            # next collapse and heatmap then still apply (UV seams change the collapses)
+            same = p.method != "clustering" and p.morph >= 1.0 and same_triangles(level, result)
+            if not same:
+                lines = []
+                for k in ("next collapse", "geomorph"):
+                    info.pop(k, None)
             info["attributes"] = carried_info(result, carried)
         if p.method == "clustering" or carry:
             report = topology_report(result)
@@ -312,7 +317,7 @@ class SimplifyScene(Scene):
         else:
             geometry = triangle_list_geometry(result.positions, result.faces, p.normals, "area", info=info,
                                               source=result, name=f"{Path(name).stem}-{p.method}-{result.n_faces}")
-        if p.method in COLLAPSE and not carry:
+        if p.method in COLLAPSE and not carry:  # (per vertex of the level, numbered as it is)
             geometry.source.quantities = partial(collapse_costs, pm, target, result.n_vertices)
         if p.original == "overlay":
             lines.append(Lines(_edges(original), "lines", ORIGINAL_COLOR, 1.0, label="original edges", show_hidden=False))

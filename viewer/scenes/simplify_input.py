@@ -150,3 +150,25 @@ def wedge_geometry(mesh: TriMesh, carried: dict, normals: str, info: dict, name:
         colors = rgb[index.reshape(-1)[chosen]]
     return SceneGeometry(mesh.positions[vertex_of], n, [Draw("triangles", faces)], info=info, colors=colors,
                          source=Source(mesh, vertex_of, name))
+
+
+
+def same_triangles(a: TriMesh, b: TriMesh) -> bool:
+    """Whether two meshes have the same triangles, however their vertices are numbered (a progressive
+    mesh level orders them by removal time, decimate by input order)."""
+    return a.n_faces == b.n_faces and np.array_equal(_triangle_rows(a), _triangle_rows(b))
+
+
+def _triangle_rows(m: TriMesh) -> np.ndarray:
+    """(F, 9) each triangle's corner positions from its (x, y, z)-smallest corner on, orientation
+    kept, the rows sorted."""
+    t = m.positions[m.faces]  # (F, 3, 3)
+
+    def less(p, q):  # (F,) lexicographic p < q
+        return (p[:, 0] < q[:, 0]) | ((p[:, 0] == q[:, 0]) & ((p[:, 1] < q[:, 1]) | ((p[:, 1] == q[:, 1]) & (p[:, 2] < q[:, 2]))))
+
+    first = np.zeros(len(t), np.int64)
+    for c in (1, 2):
+        first = np.where(less(t[:, c], t[np.arange(len(t)), first]), c, first)
+    rolled = t[np.arange(len(t))[:, None], (first[:, None] + np.arange(3)) % 3].reshape(len(t), 9)
+    return rolled[np.lexsort(rolled.T[::-1])]
