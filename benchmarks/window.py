@@ -9,8 +9,9 @@ preset of the scenes that have one (issue 20).
   still      from the last moving frame to the full-quality image on screen (all levels, MSAA):
              the REFINE_AFTER_S wait and the refine frame
   panel      the panel alone when nothing in it changed: building it (imgui, Python) and drawing it
-             straight into the window (direct) or compositing the cached texture (cached), timed
-             around a glFinish on each side
+             straight into the window (direct), or through viewer/panel_cache.py (cached): left as
+             it is where the window's back buffer keeps its pixels ("kept", llvmpipe), else copied
+             from its image ("copied"); the path is printed; timed around a glFinish on each side
 
 Our two columns per row are measured in the same round, interleaved (full, then moving), and
 the best of the rounds kept (the machine is shared and noisy). Targets (2-core machine,

@@ -317,8 +317,8 @@ def test_the_moving_forest_draws_coarse_trees_and_other_examples_have_no_such_le
     from viewer.detail import COARSER
 
     p = Settings.default("scenegraph").with_values("scenegraph", example="forest").params
-    (coarse, label), (coarsest, _), (half, _) = COARSER["scenegraph"](p)
-    assert (half.tree_detail, half.tree_fraction) == ("coarsest", 0.5)
+    (coarse, label), (coarsest, _), (half, _), (quarter, _) = COARSER["scenegraph"](p)
+    assert (half.tree_detail, half.tree_fraction, quarter.tree_fraction) == ("coarsest", 0.5, 0.25)
     assert (coarse.tree_detail, coarsest.tree_detail) == ("coarse", "coarsest") and "16" in label
     assert COARSER["scenegraph"](Settings.default("scenegraph").params) == []  # the table: nothing coarser
     built = SCENES["scenegraph"]().build(dataclasses.replace(coarse, trees=400))
@@ -377,8 +377,8 @@ def test_a_share_of_the_trees_drawn_keeps_whole_trees_spread_over_the_forest(off
     full = Settings.default("scenegraph").with_values("scenegraph", example="forest", trees=900)
     from viewer.detail import COARSER
 
-    *_, (half, label) = COARSER["scenegraph"](full.params)
-    assert half.tree_fraction == 0.5 and "half" in label
+    *_, (half, label), (quarter, label4) = COARSER["scenegraph"](full.params)
+    assert half.tree_fraction == 0.5 and "half" in label and quarter.tree_fraction == 0.25 and "quarter" in label4
     small = lambda x: x.with_values("render", width=96, height=96, samples=0)  # noqa: E731
     from imagecompare import compare
 

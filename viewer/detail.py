@@ -103,9 +103,12 @@ def _scenegraph(p) -> list[tuple[object, str]]:
     # meshes for the same nodes (40 -> 16 -> 8 triangles a tree) do, about in proportion
     if p.example != "forest" or p.file or p.tree_detail != "full":
         return []
+    # then fewer of them (instanced: llvmpipe's cost is per instance, 1 µs or so), a seeded spread
+    # share of the trees: half, then a quarter, so that a loaded machine still has a rung that fits
     return [(dataclasses.replace(p, tree_detail="coarse"), "coarse trees: 16 triangles of 40"),
             (dataclasses.replace(p, tree_detail="coarsest"), "coarsest trees: 8 triangles of 40")] + (
-        [(dataclasses.replace(p, tree_detail="coarsest", tree_fraction=0.5), "coarsest trees, half of them drawn")]
+        [(dataclasses.replace(p, tree_detail="coarsest", tree_fraction=f), f"coarsest trees, {share} of them drawn")
+         for f, share in ((0.5, "half"), (0.25, "a quarter"))]
         if p.instancing and p.tree_fraction == 1.0 else [])
 
 
