@@ -25,20 +25,22 @@ to and between the helpers were about 40 % of the loop's samples under perf) and
 nothing; indices are int32 (half the memory traffic of int64 in a loop that is all gathers);
 the hot helpers are inlined (inline="always"); reading a vertex's list drops its dead faces in
 place (neighbours), so lists stay short without a pass over all of them. What is left is
-mostly waiting for memory, the quadric rows above all (prefetch_row).
+mostly waiting for memory, the quadric rows above all (prefetch_row). Prefetching the face
+rows a step is about to read, all of them before the first is read (_prefetch.prefetch_faces: the
+legality test's two lists, the re-costed neighbours' lists), made QEM's loop about 8 % and
+Melax's about 5 % faster (interleaved runs, CPU time, icosphere level 6).
 
 numba's on-disk cache (cache=True) keys a function on its own file only: after editing this
-module, delete geometry/simplification/__pycache__/*.nbi and *.nbc, or the loops in qem.py and
+module (or _prepare.py, _heap.py, _prefetch.py, whose helpers the loops inline too), delete geometry/simplification/__pycache__/*.nbi and *.nbc, or the loops in qem.py and
 melax.py keep the compiled copy of the old code they inlined.
 """
 
 from __future__ import annotations
 
 import numpy as np
-from llvmlite import ir
-from numba import njit, types
-from numba.core import cgutils
-from numba.extending import intrinsic
+from numba import njit
+
+from ._prefetch import prefetch_row
 
 TICK, REFS_LEN, ALIVE_FACES, STEP, MAX_COUNT = 0, 1, 2, 3, 4
 # a face whose doubled area falls below this fraction of its squared edge lengths is a sliver
@@ -59,26 +61,6 @@ def unit_normal(P, T, f):
     if ln == 0.0:
         return 0.0, 0.0, 0.0, 0.0
     return nx / ln, ny / ln, nz / ln, ln
-
-
-@intrinsic
-def prefetch_row(typingctx, arr, i):
-    """Hint the CPU to fetch row i of a C-contiguous 2-D float64 array (both of the cache lines
-    an 80-byte quadric row can span) while other work goes on: the loops' costliest waits are
-    for rows of vertices they will read a little later."""
-    def codegen(context, builder, sig, args):
-        aryty = sig.args[0]
-        ary = context.make_array(aryty)(context, builder, args[0])
-        idx = context.cast(builder, args[1], sig.args[1], types.intp)
-        ptr = cgutils.get_item_pointer(context, builder, aryty, ary, [idx, context.get_constant(types.intp, 0)])
-        i8p, i32 = ir.IntType(8).as_pointer(), ir.IntType(32)
-        fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(ir.VoidType(), [i8p, i32, i32, i32]),
-                                            "llvm.prefetch.p0")
-        p8 = builder.bitcast(ptr, i8p)
-        for line in (p8, builder.gep(p8, [ir.Constant(ir.IntType(64), 64)])):
-            builder.call(fn, [line, i32(0), i32(3), i32(1)])  # read, keep in all cache levels, data
-        return context.get_dummy_value()
-    return types.void(arr, i), codegen
 
 
 @njit(cache=True, inline="always")

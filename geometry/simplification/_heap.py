@@ -9,13 +9,18 @@ whole QEM run went from about 250 to 200 ms (Melax's from 380 to 340) on a 2-cor
 radix heap (the keys are monotone) was no faster than the binary heap in a synthetic run of
 the same traffic: its bucket lists are scattered in memory. Keeping the arity and the sift
 rules keeps the order of equal keys, so the results are those of the earlier versions; (cost,
-vertex) side by side and hole sifts made QEM's whole run about 7 % faster.
+vertex) side by side and hole sifts made QEM's whole run about 7 % faster. A sift down requests
+the grandchildren's slots (two cache lines) before comparing the children, so the next level's
+miss overlaps this one's work: QEM's loop about 4 % faster (interleaved runs, CPU time), the
+arrangement unchanged.
 """
 
 from __future__ import annotations
 
 import numpy as np
 from numba import njit
+
+from ._prefetch import prefetch_row
 
 # An indexed min-heap of vertices (one entry each, updated in place): no stale entries to pop.
 # H[i] = (cost, vertex) of heap slot i, side by side so that a sift step's two children are one
@@ -42,6 +47,7 @@ def _isift(H, hpos, size, i, c, v):
         child = 2 * i + 1
         if child >= size:
             break
+        prefetch_row(H, 2 * child + 1)  # the grandchildren: the next level's slots
         if child + 1 < size and H[child + 1, 0] < H[child, 0]:
             child += 1
         if H[child, 0] >= c:

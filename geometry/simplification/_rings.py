@@ -27,6 +27,7 @@ import numpy as np
 from numba import njit
 
 from ._engine import NORMAL_SCALE, face_unit_normal
+from ._prefetch import prefetch_faces
 
 # the statistics vertex_checks returns, as indices into its int64 array
 (N_OVER, OVER_A, OVER_B, OVER_COUNT, N_WRONG, WRONG_A, WRONG_B, N_PINCHED, PINCHED_V, PINCHED_FANS,
@@ -125,6 +126,8 @@ def vertex_checks(F, n, start, count, refs, boundary_vertex):
     nxt, prv = np.empty(maxd, np.int32), np.empty(maxd, np.int32)
     seen = np.empty(maxd, np.bool_)
     for v in range(n):
+        if v + 8 < n:  # the faces of a vertex 8 ahead requested (level 6: 3.8 ms against 4.2)
+            prefetch_faces(np.int64(v + 8), F, start, count, refs)
         d = _around(v, F, start, count, refs, stamp, n_out, n_in, last, nxt, prv)
         if d == 0:
             continue

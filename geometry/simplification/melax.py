@@ -13,6 +13,14 @@ Melax's paper has no legality test; here
 the collapse must keep the mesh manifold and unflipped (_engine.py): a vertex whose cheapest
 target is illegal takes its cheapest legal one, and one with none waits until its
 neighbourhood changes.
+
+Speed (issue 13; icosphere level 6 to 8,192 faces, 2-core Xeon, interleaved runs, CPU time):
+re-costing the ~6 former neighbours of u is most of a step. Each re-cost reads the vertex's
+faces once (_target_costs: neighbours, the two faces of each edge and the unit normals in one
+pass, where a pass for the neighbours, one for the normals and one per target to find its
+faces were made) and computes each face pair's 1 - f.normal . n.normal once, not once per
+target: the loop about 12 % faster; requesting the faces of the step's vertices before
+reading them (_prefetch.prefetch_faces), about 5 % more. The costs are the same to the bit.
 """
 
 from __future__ import annotations
@@ -21,65 +29,85 @@ import numpy as np
 from numba import njit
 
 from . import _engine as E
+from . import _prefetch as PF
 from ._heap import iheap_remove, iheap_set, top
 from ._prepare import Prepared, prepare
 
 
+# the face-pair curvature terms of up to this many faces around a vertex are computed once
+# each into a (DOTS, DOTS) scratch matrix; a vertex with more faces computes them per target
+DOTS = 32
+
+
 @njit(cache=True, inline="always")
-def _gather(u, P, T, t_alive, vstart, vcount, refs, fids, fn):
-    """The live faces at u into fids[:n] and their unit normals into fn[:n]; returns n."""
-    n = 0
-    for j in range(vstart[u], vstart[u] + vcount[u]):
+def _dot_term(fn, i, s):
+    # 1 - n_i . n_s: the same products and sum order either way round, so the matrix is symmetric
+    return 1.0 - (fn[i, 0] * fn[s, 0] + fn[i, 1] * fn[s, 1] + fn[i, 2] * fn[s, 2])
+
+
+@njit(cache=True, inline="always")
+def _target_costs(u, P, T, t_alive, vstart, vcount, refs, mark, counters, nbuf, cbuf, fn, sides, D):
+    """cost(u, v) of every neighbour v of u into cbuf[:n], the neighbours into nbuf[:n] as
+    E.neighbours writes them (dead faces dropped from u's list); returns n.
+
+    One pass over u's faces finds the neighbours, the two faces of each edge (sides: the first
+    and the last face holding it, the same face twice on a boundary) and the unit normals; the
+    terms 1 - f.normal . n.normal are computed once per pair of faces (D), not once per pair
+    and target (a face is a side of two targets): the same values as the formula's, in its
+    order, so the costs are the same to the bit."""
+    t = E.new_ticks(counters, mark, 1)
+    mark[u] = t
+    n, k = 0, 0
+    s = vstart[u]
+    live = s
+    for j in range(s, s + vcount[u]):
         f = refs[j]
-        if t_alive[f]:
-            fids[n] = f
-            fn[n, 0], fn[n, 1], fn[n, 2], _ = E.unit_normal(P, T, f)
-            n += 1
-    return n
-
-
-@njit(cache=True, inline="always")
-def _cost_gathered(u, v, P, T, fids, fn, n):
-    # the formula, over u's faces gathered once (normals computed once per vertex, not per target)
-    s0, s1 = -1, -1
+        if not t_alive[f]:
+            continue
+        refs[live] = f
+        live += 1
+        fn[k, 0], fn[k, 1], fn[k, 2], _ = E.unit_normal(P, T, f)
+        for c in range(3):
+            w = T[f, c]
+            if mark[w] != t:
+                mark[w] = t
+                nbuf[n] = w
+                sides[n, 0] = sides[n, 1] = k
+                n += 1
+            elif w != u:
+                i = 0
+                while nbuf[i] != w:  # a few neighbours: a scan beats a per-vertex map
+                    i += 1
+                sides[i, 1] = k
+        k += 1
+    vcount[u] = live - s
+    small = k <= DOTS
+    if small:
+        for i in range(k):
+            for j in range(i, k):
+                D[i, j] = D[j, i] = _dot_term(fn, i, j)
     for i in range(n):
-        f = fids[i]
-        if T[f, 0] == v or T[f, 1] == v or T[f, 2] == v:
-            if s0 < 0:
-                s0 = i
+        s0, s1 = sides[i, 0], sides[i, 1]
+        curvature = 0.0
+        for j in range(k):
+            if small:
+                m = min(D[j, s0], D[j, s1])
             else:
-                s1 = i
-    if s0 < 0:
-        return np.inf
-    if s1 < 0:
-        s1 = s0  # a boundary edge: one face contains both
-    curvature = 0.0
-    for i in range(n):
-        m = min(1.0 - (fn[i, 0] * fn[s0, 0] + fn[i, 1] * fn[s0, 1] + fn[i, 2] * fn[s0, 2]),
-                1.0 - (fn[i, 0] * fn[s1, 0] + fn[i, 1] * fn[s1, 1] + fn[i, 2] * fn[s1, 2]))
-        curvature = max(curvature, m)
-    dx, dy, dz = P[u, 0] - P[v, 0], P[u, 1] - P[v, 1], P[u, 2] - P[v, 2]
-    return np.sqrt(dx * dx + dy * dy + dz * dz) * curvature
-
-
-@njit(cache=True)
-def melax_cost(u, v, P, T, t_alive, vstart, vcount, refs):
-    """cost(u, v) above; inf when u and v share no face."""
-    fids = np.empty(vcount[u], np.int32)
-    fn = np.empty((vcount[u], 3))
-    n = _gather(u, P, T, t_alive, vstart, vcount, refs, fids, fn)
-    return _cost_gathered(u, v, P, T, fids, fn, n)
+                m = min(_dot_term(fn, j, s0), _dot_term(fn, j, s1))
+            curvature = max(curvature, m)
+        v = nbuf[i]
+        dx, dy, dz = P[u, 0] - P[v, 0], P[u, 1] - P[v, 1], P[u, 2] - P[v, 2]
+        cbuf[i] = np.sqrt(dx * dx + dy * dy + dz * dz) * curvature
+    return n
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
 def _best_target(u, P, T, N0, t_alive, vstart, vcount, refs, vbound, mark, counters, min_cos, shared,
-                 nbuf, cbuf, fids, fn, legal_only):
+                 nbuf, cbuf, fn, sides, D, legal_only):
     """(cost, v) of u's cheapest target (the cheapest legal one when legal_only); v = -1: none."""
-    n = E.neighbours(u, T, t_alive, vstart, vcount, refs, mark, counters, nbuf)
-    nf = _gather(u, P, T, t_alive, vstart, vcount, refs, fids, fn)
+    n = _target_costs(u, P, T, t_alive, vstart, vcount, refs, mark, counters, nbuf, cbuf, fn, sides, D)
     best, target = np.inf, -1
     for i in range(n):
-        cbuf[i] = _cost_gathered(u, nbuf[i], P, T, fids, fn, nf)
         if cbuf[i] < best:
             best, target = cbuf[i], nbuf[i]
     if not legal_only or target < 0:
@@ -99,7 +127,7 @@ def _best_target(u, P, T, N0, t_alive, vstart, vcount, refs, vbound, mark, count
 
 @njit(cache=True, _nrt=False, error_model="numpy")
 def _steps(P, T, N0, vstart, vcount, refs, vbound, target, min_cos, t_alive, v_alive, mark, face_death,
-           counters, rec, shared, nbuf, ring, cbuf, fids, fn, target_of, H, hpos, hstate):
+           counters, rec, shared, nbuf, ring, cbuf, fn, sides, D, target_of, H, hpos, hstate):
     """The collapses, until done (True) or refs needs room (False; as qem._steps: no reference
     counting in here, melax_loop makes the room)."""
     while counters[E.ALIVE_FACES] > target and hstate[0] > 0:
@@ -111,11 +139,13 @@ def _steps(P, T, N0, vstart, vcount, refs, vbound, target, min_cos, t_alive, v_a
         # legality also depends on v's side: test it, and only when the collapse is illegal
         # look for u's cheapest legal target
         best = c
+        PF.prefetch_faces(np.int64(u), T, vstart, vcount, refs)  # the legality test's faces
+        PF.prefetch_faces(np.int64(v), T, vstart, vcount, refs)
         ns = E.check_collapse(v, u, P[v, 0], P[v, 1], P[v, 2], P, T, N0, t_alive, vstart, vcount, refs, vbound,
                               mark, counters, min_cos, shared, P)
         if ns <= 0:
             best, v = _best_target(u, P, T, N0, t_alive, vstart, vcount, refs, vbound, mark, counters,
-                                   min_cos, shared, nbuf, cbuf, fids, fn, True)
+                                   min_cos, shared, nbuf, cbuf, fn, sides, D, True)
             if v < 0:
                 iheap_remove(H, hpos, hstate, u)  # until a neighbour's collapse re-costs it
                 continue
@@ -130,11 +160,17 @@ def _steps(P, T, N0, vstart, vcount, refs, vbound, target, min_cos, t_alive, v_a
         E.apply_collapse(v, u, P[v, 0], P[v, 1], P[v, 2], ns, shared, P, T, t_alive, v_alive, vstart, vcount, refs,
                          vbound, counters, face_death)
         iheap_remove(H, hpos, hstate, u)
-        # every former neighbour of u (v among them) has new faces around it: re-cost it
+        # every former neighbour of u (v among them) has new faces around it: re-cost it (their
+        # face lists and faces fetched first, all at once: one after another, each re-cost waits
+        # for its list, then its faces)
+        for i in range(nr):
+            PF.prefetch_at(refs, vstart[ring[i]])
+        for i in range(nr):
+            PF.prefetch_faces(ring[i], T, vstart, vcount, refs)
         for i in range(nr):
             w = ring[i]
             cw, tw = _best_target(w, P, T, N0, t_alive, vstart, vcount, refs, vbound, mark, counters, min_cos,
-                                  shared, nbuf, cbuf, fids, fn, False)
+                                  shared, nbuf, cbuf, fn, sides, D, False)
             target_of[w] = tw
             if tw >= 0:
                 iheap_set(H, hpos, hstate, w, cw)
@@ -145,11 +181,11 @@ def _steps(P, T, N0, vstart, vcount, refs, vbound, target, min_cos, t_alive, v_a
 
 @njit(cache=True, _nrt=False, error_model="numpy")
 def _queue_all(P, T, N0, t_alive, vstart, vcount, refs, vbound, mark, counters, min_cos, shared, nbuf, cbuf,
-               fids, fn, target_of, H, hpos, hstate):
+               fn, sides, D, target_of, H, hpos, hstate):
     for u in range(len(vstart)):
         if vcount[u]:
             c, target_of[u] = _best_target(u, P, T, N0, t_alive, vstart, vcount, refs, vbound, mark, counters,
-                                           min_cos, shared, nbuf, cbuf, fids, fn, False)
+                                           min_cos, shared, nbuf, cbuf, fn, sides, D, False)
             iheap_set(H, hpos, hstate, u, c)
 
 
@@ -165,15 +201,16 @@ def melax_loop(P, T, N0, vstart, vcount, refs, vbound, target, min_cos):
     nbuf = np.empty(nv, np.int32)
     ring = np.empty(nv, np.int32)
     cbuf = np.empty(nv, np.float64)
-    fids = np.empty(nv, np.int32)
     fn = np.empty((nv, 3))
+    sides = np.empty((nv, 2), np.int32)
+    D = np.empty((DOTS, DOTS))
     target_of = np.full(nv, -1, np.int32)
     H = np.empty((nv, 2))
     hpos, hstate = np.full(nv, -1, np.int32), np.zeros(1, np.int64)
     _queue_all(P, T, N0, t_alive, vstart, vcount, refs, vbound, mark, counters, min_cos, shared, nbuf, cbuf,
-               fids, fn, target_of, H, hpos, hstate)
+               fn, sides, D, target_of, H, hpos, hstate)
     while not _steps(P, T, N0, vstart, vcount, refs, vbound, target, min_cos, t_alive, v_alive, mark, face_death,
-                     counters, rec, shared, nbuf, ring, cbuf, fids, fn, target_of, H, hpos, hstate):
+                     counters, rec, shared, nbuf, ring, cbuf, fn, sides, D, target_of, H, hpos, hstate):
         refs = E.make_room(refs, vstart, vcount, v_alive, t_alive, counters)
     return E.loop_result(P, T, t_alive, rec, face_death, counters[E.STEP])
 
@@ -185,12 +222,27 @@ def run_melax(prep: Prepared, target: int, *, min_cos: float = 0.0):
 
 
 @njit(cache=True)
+def _cost_to(u, v, P, T, t_alive, vstart, vcount, refs, mark, counters, nbuf, cbuf, fn, sides, D):
+    """cost(u, v) above; inf when u and v share no face."""
+    n = _target_costs(u, P, T, t_alive, vstart, vcount, refs, mark, counters, nbuf, cbuf, fn, sides, D)
+    for i in range(n):
+        if nbuf[i] == v:
+            return cbuf[i]
+    return np.inf
+
+
+@njit(cache=True)
 def _directed_min(P, T, t_alive, vstart, vcount, refs, edges):
+    nv = len(vstart)
+    mark, counters = np.zeros(nv, np.int32), np.zeros(5, np.int64)
+    m = vcount.max() + 2
+    nbuf, cbuf, fn, sides, D = (np.empty(m, np.int32), np.empty(m), np.empty((m, 3)), np.empty((m, 2), np.int32),
+                                np.empty((DOTS, DOTS)))
     out = np.empty(len(edges))
     for e in range(len(edges)):
         a, b = edges[e, 0], edges[e, 1]
-        out[e] = min(melax_cost(a, b, P, T, t_alive, vstart, vcount, refs),
-                     melax_cost(b, a, P, T, t_alive, vstart, vcount, refs))
+        out[e] = min(_cost_to(a, b, P, T, t_alive, vstart, vcount, refs, mark, counters, nbuf, cbuf, fn, sides, D),
+                     _cost_to(b, a, P, T, t_alive, vstart, vcount, refs, mark, counters, nbuf, cbuf, fn, sides, D))
     return out
 
 

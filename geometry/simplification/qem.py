@@ -34,142 +34,52 @@ seams add penalty planes as boundaries do (`seam_weight`), so the charts keep th
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from llvmlite import ir
+from numba import njit, types
+from numba.extending import intrinsic
 
-from ..errors import GeometryError
 from . import _engine as E
+from . import _prefetch as PF
 from ._heap import iheap_remove, iheap_set, top
-from ._prepare import Prepared
-from ._rings import unit_normals
+from ._prepare import (DEFAULT_WEIGHTING, WEIGHTINGS, Prepared, check_weighting, edge_cost, plane_quadrics,
+                       vertex_quadrics)
 
-# |det A| below this fraction of (trace A / 3)^3 means the optimal point is ill-determined
-_ILL_CONDITIONED = 1e-10
-# how each face's plane counts in its vertices' quadrics (see the module docstring)
-WEIGHTINGS = ("uniform", "area")
-DEFAULT_WEIGHTING = "uniform"
+__all__ = ["DEFAULT_WEIGHTING", "WEIGHTINGS", "check_weighting", "edge_cost", "plane_quadrics", "qem_edge_costs",
+           "qem_loop", "run_qem", "vertex_quadrics"]
 
 
-def plane_quadrics(p: np.ndarray, normals: np.ndarray, weights: np.ndarray) -> np.ndarray:
-    """(K, 10) weight · (n nᵀ, n d, d²) for planes n·x + d = 0 through points p, unit n, as
-    (a², ab, ac, ad, b², bc, bd, c², cd, d²)."""
-    a, b, c = normals[:, 0], normals[:, 1], normals[:, 2]
-    d = -np.einsum("ij,ij->i", normals, p)
-    q = np.stack([a * a, a * b, a * c, a * d, b * b, b * c, b * d, c * c, c * d, d * d], axis=1)
-    return q * weights[:, None]
-
-
-def check_weighting(weighting) -> str:
-    if weighting not in WEIGHTINGS:
-        raise GeometryError(f"simplify('qem'): weighting must be one of {', '.join(WEIGHTINGS)}, got {weighting!r}")
-    return weighting
-
-
-def vertex_quadrics(prep: Prepared, boundary_weight: float, weighting: str = DEFAULT_WEIGHTING, seams=None,
-                    seam_weight: float = 100.0) -> np.ndarray:
-    """(V, 10) per-vertex quadrics: face planes, each of weight 1 ("uniform") or its area
-    ("area"), plus boundary penalty planes of weight boundary_weight times what a face weighs
-    there (1, or the squared edge length: the same units), and the same for `seams` ((S, 2)
-    edges, (S,) the face on the side of each; wedges.seam_edges) with seam_weight."""
-    area = check_weighting(weighting) == "area"
-    p = prep.positions
-    out = np.zeros((len(p), 10))
-    _face_quadrics(p, prep.faces, out, area)
-    if len(prep.boundary_edges) and boundary_weight > 0:
-        _add_penalty_planes(out, prep, prep.boundary_edges, prep.boundary_faces, boundary_weight, area)
-    if seams is not None and len(seams[0]) and seam_weight > 0:
-        _add_penalty_planes(out, prep, seams[0], seams[1], seam_weight, area)
-    return out
-
-
-def _add_penalty_planes(out, prep: Prepared, edges, faces, weight: float, area: bool) -> None:
-    # the plane through each edge perpendicular to its face (Garland & Heckbert 1997's penalty)
-    p = prep.positions
-    a, b = edges[:, 0], edges[:, 1]
-    e = p[b] - p[a]
-    m = np.cross(e, unit_normals(prep.inputs[0], prep.inputs[1], faces))
-    lm = np.linalg.norm(m, axis=1)
-    m /= np.where(lm > 0, lm, 1.0)[:, None]
-    w = np.einsum("ij,ij->i", e, e) if area else np.ones(len(e))
-    _scatter_add(out, edges, plane_quadrics(p[a], m, weight * w))
-
-
-@njit(cache=True)
-def _face_quadrics(P, F, out, area):
-    # the plane quadric of every face (weight 1, or its area) added to its three vertices, in
-    # one pass (the numpy form, ten bincounts over (3F, 10) temporaries, took 8x as long)
-    for f in range(len(F)):
-        nx, ny, nz, dbl = E.unit_normal(P, F, f)
-        if dbl == 0.0:
-            continue
-        w = 0.5 * dbl if area else 1.0
-        i, j, k = F[f, 0], F[f, 1], F[f, 2]
-        d = -(nx * P[i, 0] + ny * P[i, 1] + nz * P[i, 2])
-        q = (nx * nx, nx * ny, nx * nz, nx * d, ny * ny, ny * nz, ny * d, nz * nz, nz * d, d * d)
-        for v in (i, j, k):
-            for c in range(10):
-                out[v, c] += w * q[c]
-
-
-@njit(cache=True)
-def _scatter_add(out, idx, q):
-    # every vertex of row r of idx gains q[r]
-    for r in range(idx.shape[0]):
-        for c in range(idx.shape[1]):
-            v = idx[r, c]
-            for j in range(10):
-                out[v, j] += q[r, j]
+@intrinsic
+def cost_key(typingctx, x):
+    """The cost cache's key of a cost: the top 16 bits of its float32 bits, sign cleared (a cost
+    is >= 0, or -0). Non-decreasing in the cost (float32 rounding is monotone, and so are the
+    bits of floats >= 0 read as integers), so a strictly smaller key means a strictly smaller
+    cost: 8 exponent bits (no cost under- or overflows it) and 7 of mantissa. Infinities and
+    NaNs get keys above every finite cost's. 16 bits and not a float32: 6 bytes a face instead
+    of 12 kept QEM's memory peak at 3.8x the input instead of 4.0x (torus of 100k faces), for
+    about 3 % more loop time (more near-ties costed exactly)."""
+    def codegen(context, builder, sig, args):
+        bits = builder.bitcast(builder.fptrunc(args[0], ir.FloatType()), ir.IntType(32))
+        bits = builder.and_(bits, ir.Constant(ir.IntType(32), 0x7FFFFFFF))
+        return builder.trunc(builder.lshr(bits, ir.Constant(ir.IntType(32), 16)), ir.IntType(16))
+    return types.uint16(types.float64), codegen
 
 
 @njit(cache=True, inline="always")
-def _q_eval(q, x, y, z):
-    return (q[0] * x * x + 2 * q[1] * x * y + 2 * q[2] * x * z + 2 * q[3] * x + q[4] * y * y
-            + 2 * q[5] * y * z + 2 * q[6] * y + q[7] * z * z + 2 * q[8] * z + q[9])
+def _corners(T, f, u):
+    """(cu, cn, cp): the corners of u in face f, of the vertex after it and of the one before.
+    The cost cache's slot s of a face holds the key of the edge from its corner s to corner
+    s + 1: u's edge to T[f, cn] is slot cu, its edge to T[f, cp] slot cp."""
+    cu = 0 if T[f, 0] == u else (1 if T[f, 1] == u else 2)
+    cn = cu + 1 if cu < 2 else 0
+    return cu, cn, cn + 1 if cn < 2 else 0
 
 
 @njit(cache=True, inline="always")
-def _sum_q(Q, a, b):
-    # a tuple, not an array: no allocation per edge evaluated
-    return (Q[a, 0] + Q[b, 0], Q[a, 1] + Q[b, 1], Q[a, 2] + Q[b, 2], Q[a, 3] + Q[b, 3], Q[a, 4] + Q[b, 4],
-            Q[a, 5] + Q[b, 5], Q[a, 6] + Q[b, 6], Q[a, 7] + Q[b, 7], Q[a, 8] + Q[b, 8], Q[a, 9] + Q[b, 9])
-
-
-@njit(cache=True, inline="always")
-def edge_cost(Q, P, a, b, pos):
-    """Cost of collapsing edge (a, b) and its best point (written to pos)."""
-    q = _sum_q(Q, a, b)
-    c00, c01, c02, c11, c12, c22 = q[0], q[1], q[2], q[4], q[5], q[7]
-    m00 = c11 * c22 - c12 * c12
-    m01 = c02 * c12 - c01 * c22
-    m02 = c01 * c12 - c02 * c11
-    det = c00 * m00 + c01 * m01 + c02 * m02
-    tr = (c00 + c11 + c22) / 3.0
-    if abs(det) > _ILL_CONDITIONED * tr * tr * tr and tr > 0:
-        m11 = c00 * c22 - c02 * c02
-        m12 = c01 * c02 - c00 * c12
-        m22 = c00 * c11 - c01 * c01
-        bx, by, bz = -q[3], -q[6], -q[8]
-        pos[0] = (m00 * bx + m01 * by + m02 * bz) / det
-        pos[1] = (m01 * bx + m11 * by + m12 * bz) / det
-        pos[2] = (m02 * bx + m12 * by + m22 * bz) / det
-        return max(_q_eval(q, pos[0], pos[1], pos[2]), 0.0)
-    best = np.inf
-    for s in range(3):
-        w = 0.5 * s  # endpoint a, the midpoint, endpoint b
-        x = (1 - w) * P[a, 0] + w * P[b, 0]
-        y = (1 - w) * P[a, 1] + w * P[b, 1]
-        z = (1 - w) * P[a, 2] + w * P[b, 2]
-        c = _q_eval(q, x, y, z)
-        if c < best:
-            best = c
-            pos[0], pos[1], pos[2] = x, y, z
-    return max(best, 0.0)
-
-
-@njit(cache=True, inline="always")
-def _best_edge(u, Q, P, T, t_alive, vstart, vcount, refs, mark, counters, out, pos):
+def _best_edge(u, Q, P, T, t_alive, vstart, vcount, refs, mark, counters, out, pos, C, vc):
     """(number of neighbours, cost, v) of u's cheapest edge, its neighbours written to out as
-    E.neighbours does (same order, dead faces dropped from u's list). Each edge is costed as
-    its far end is found: the far end's quadric (the loop's most frequent cache miss) then
+    E.neighbours does (same order, dead faces dropped from u's list), their costs to vc, and
+    every edge's key to both of its slots in the cost cache C (cost_key). Each edge is costed
+    as its far end is found: the far end's quadric (the loop's most frequent cache miss) then
     loads while the list is still being read."""
     t = E.new_ticks(counters, mark, 1)
     mark[u] = t
@@ -183,17 +93,84 @@ def _best_edge(u, Q, P, T, t_alive, vstart, vcount, refs, mark, counters, out, p
             continue
         refs[live] = f
         live += 1
+        cu, cn, cp = _corners(T, f, u)
         for c in range(3):
             w = T[f, c]
+            if w == u:
+                continue
             if mark[w] != t:
                 mark[w] = t
                 out[n] = w
-                n += 1
                 cw = edge_cost(Q, P, u, w, pos)
+                vc[n] = cw
+                n += 1
                 if cw < best:
                     best, target = cw, w
+            else:  # met in an earlier face: a few neighbours, so a scan (a per-vertex array of
+                # costs would be touched all over: its pages count in the memory peak)
+                i = 0
+                while out[i] != w:
+                    i += 1
+                cw = vc[i]
+            C[f, cu if c == cn else c] = cost_key(cw)
     vcount[u] = live - s
     return n, best, target
+
+
+@njit(cache=True, inline="always")
+def _cached_min(u, T, t_alive, vstart, vcount, refs, C):
+    """(the smallest key of u's edges in the cost cache, its far end, whether another far end
+    has it too), the far end first in neighbour order; dead faces dropped from u's list."""
+    fmin = np.uint16(0xFFFF)  # above every key (cost_key clears the top bit)
+    x1, tie = -1, False
+    s = vstart[u]
+    live = s
+    for j in range(s, s + vcount[u]):
+        f = refs[j]
+        if not t_alive[f]:
+            continue
+        refs[live] = f
+        live += 1
+        cu, cn, cp = _corners(T, f, u)
+        for slot, c in ((cu, cn), (cp, cp)):
+            v = C[f, slot]
+            if v <= fmin:
+                x = T[f, c]
+                if v < fmin:
+                    fmin, x1, tie = v, x, False
+                elif x != x1:
+                    tie = True
+    vcount[u] = live - s
+    return fmin, x1, tie
+
+
+@njit(cache=True, inline="always")
+def _cached_pick(u, fmin, x1, tie, Q, P, T, vstart, vcount, refs, mark, counters, C, pos):
+    """(cost, v) of u's cheapest edge exactly as _best_edge finds it (the first strict minimum
+    of the float64 costs in neighbour order), from _cached_min's answer: keys are monotone, so
+    every edge of a larger key costs strictly more and the minimum is among the edges of the
+    smallest key (equal costs have equal keys). One far end has it (nearly always): one exact
+    cost, not one per neighbour; when several do, they are all costed, in neighbour order."""
+    if not tie:  # the one candidate; an infinite or NaN cost is no edge, as in _best_edge
+        if x1 >= 0:
+            cw = edge_cost(Q, P, u, x1, pos)
+            if cw < np.inf:
+                return cw, x1
+        return np.inf, -1
+    t = E.new_ticks(counters, mark, 1)
+    best, target = np.inf, -1
+    for j in range(vstart[u], vstart[u] + vcount[u]):  # the same faces in the same order
+        f = refs[j]
+        cu, cn, cp = _corners(T, f, u)
+        for c in range(3):
+            if c != cu and C[f, cu if c == cn else c] == fmin:
+                w = T[f, c]
+                if mark[w] != t:
+                    mark[w] = t
+                    cw = edge_cost(Q, P, u, w, pos)
+                    if cw < best:
+                        best, target = cw, w
+    return best, target
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
@@ -217,10 +194,12 @@ def _best_legal(u, Q, P, T, N0, t_alive, vstart, vcount, refs, vbound, mark, cou
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
-def _initial_costs(Q, P, T, t_alive, vstart, vcount, refs, mark, counters, nbuf, best, target_of, pos):
-    """Every edge costed once, kept by both ends if cheapest. Edges in lexicographic order
-    (each vertex's larger neighbours sorted): among equal costs a vertex keeps its
-    lowest-numbered neighbour, as the loop always has."""
+def _initial_costs(Q, P, T, t_alive, vstart, vcount, refs, mark, counters, nbuf, best, target_of, pos, C, vc,
+                   H, hpos, hstate):
+    """Every edge costed once, kept by both ends if cheapest, its key written to its slots in
+    the cost cache C (by its smaller end; vc: scratch). Edges in lexicographic order (each
+    vertex's larger neighbours sorted): among equal costs a vertex keeps its lowest-numbered
+    neighbour, as the loop always has. Then every vertex with an edge is queued."""
     for a in range(len(vstart)):
         n = E.neighbours(a, T, t_alive, vstart, vcount, refs, mark, counters, nbuf)
         m = 0
@@ -236,14 +215,21 @@ def _initial_costs(Q, P, T, t_alive, vstart, vcount, refs, mark, counters, nbuf,
         for i in range(m):
             b = nbuf[i]
             c = edge_cost(Q, P, a, b, pos)
+            vc[i] = c
             if c < best[a]:
                 best[a], target_of[a] = c, b
             if c < best[b]:
                 best[b], target_of[b] = c, a
-
-
-@njit(cache=True, _nrt=False, error_model="numpy")
-def _queue_all(best, target_of, H, hpos, hstate):
+        for j in range(vstart[a], vstart[a] + vcount[a]):
+            f = refs[j]
+            ca, cn, cp = _corners(T, f, a)
+            for slot, c in ((ca, cn), (cp, cp)):
+                w = T[f, c]
+                if w > a:
+                    i = 0
+                    while nbuf[i] != w:
+                        i += 1
+                    C[f, slot] = cost_key(vc[i])
     for v in range(len(best)):
         if target_of[v] >= 0:
             iheap_set(H, hpos, hstate, v, best[v])
@@ -252,7 +238,7 @@ def _queue_all(best, target_of, H, hpos, hstate):
 @njit(cache=True, _nrt=False, error_model="numpy")
 def _steps(P, T, N0, Q, vstart, vcount, refs, vbound, target, max_cost, min_cos, t_alive, v_alive, mark,
            face_death, counters, rec, recost, target_of, pos, shared, ring, nbuf, cbuf, H, hpos,
-           hstate):
+           hstate, C):
     """The collapses, until done (True) or refs needs room (False: qem_loop makes it, outside
     this function, and calls again). Compiled without reference counting (_nrt=False): it
     allocates nothing, and the increfs and decrefs of the arrays its inlined helpers pass
@@ -264,6 +250,8 @@ def _steps(P, T, N0, Q, vstart, vcount, refs, vbound, target, max_cost, min_cos,
         b = target_of[a]
         if c > max_cost:
             break
+        PF.prefetch_faces(np.int64(b), T, vstart, vcount, refs)  # the legality test's faces
+        PF.prefetch_faces(np.int64(a), T, vstart, vcount, refs)
         edge_cost(Q, P, a, b, pos)
         ns = E.check_collapse(a, b, pos[0], pos[1], pos[2], P, T, N0, t_alive, vstart, vcount, refs, vbound,
                               mark, counters, min_cos, shared, Q)
@@ -292,26 +280,51 @@ def _steps(P, T, N0, Q, vstart, vcount, refs, vbound, target, max_cost, min_cos,
                          vbound, counters, face_death)
         iheap_remove(H, hpos, hstate, b)
         # a's cheapest edge now (the re-costs below change no quadric or position), its ring
-        nr, ca, ta = _best_edge(a, Q, P, T, t_alive, vstart, vcount, refs, mark, counters, ring, pos)
+        nr, ca, ta = _best_edge(a, Q, P, T, t_alive, vstart, vcount, refs, mark, counters, ring, pos, C, cbuf)
         ring[nr] = a
+        # the neighbours to re-cost (their cheapest edge led to a or b, or was illegal), in ring
+        # order, their face lists, then their faces requested first, all at once: re-costed one
+        # after another, each waited for its list, then its faces, miss after miss
+        m = 0
         for i in range(nr + 1):
             w = ring[i]
             if w == a or target_of[w] == a or target_of[w] == b or recost[w]:
-                recost[w] = False
-                if w == a:
-                    cw, tw = ca, ta
-                else:
-                    _, cw, tw = _best_edge(w, Q, P, T, t_alive, vstart, vcount, refs, mark, counters, nbuf, pos)
-                target_of[w] = tw
-                if tw >= 0:
-                    iheap_set(H, hpos, hstate, w, cw)
-                else:
-                    iheap_remove(H, hpos, hstate, w)
+                nbuf[m] = w
+                m += 1
+                PF.prefetch_at(refs, vstart[w])
+        for i in range(m):
+            w = nbuf[i]
+            for j in range(vstart[w], vstart[w] + vcount[w]):
+                PF.prefetch_at(C[:, 0], refs[j])
+                PF.prefetch_at(T[:, 0], refs[j])
+        # their smallest keys, and the quadric rows of the far ends to cost exactly requested
+        # (ring[i], free now: that far end, -1 none, -2 a tie; cbuf[i]: the key)
+        for i in range(m):
+            w = nbuf[i]
+            if w != a:
+                fm, x1, tie = _cached_min(w, T, t_alive, vstart, vcount, refs, C)
+                cbuf[i] = fm
+                ring[i] = -2 if tie else x1
+                if x1 >= 0 and not tie:
+                    PF.prefetch_row(Q, x1)
+        for i in range(m):
+            w = nbuf[i]
+            recost[w] = False
+            if w == a:
+                cw, tw = ca, ta
+            else:
+                cw, tw = _cached_pick(w, np.uint16(cbuf[i]), ring[i], ring[i] == -2, Q, P, T, vstart, vcount, refs,
+                                      mark, counters, C, pos)
+            target_of[w] = tw
+            if tw >= 0:
+                iheap_set(H, hpos, hstate, w, cw)
+            else:
+                iheap_remove(H, hpos, hstate, w)
     return True
 
 
 @njit(cache=True)
-def qem_loop(P, T, N0, Q, vstart, vcount, refs, vbound, target, max_cost, min_cos):
+def qem_loop(P, T, N0, Q, vstart, vcount, refs, vbound, target, max_cost, min_cos, C):
     """Collapse cheapest-first until at most `target` faces remain, the cheapest legal
     collapse costs more than max_cost, or none is legal. Returns the per-step record.
 
@@ -325,7 +338,17 @@ def qem_loop(P, T, N0, Q, vstart, vcount, refs, vbound, target, max_cost, min_co
 
     Lazy re-costing (those neighbours left in the queue at their old key, a lower bound, and
     re-costed when they reach the top) was measured (issue 13, 82k-face icosphere, 2-core Xeon):
-    no faster (CPU best of 11: 90 against 91 ms), and it reorders equal costs, so it is not used."""
+    no faster (CPU best of 11: 90 against 91 ms), and it reorders equal costs, so it is not used.
+
+    Only the edges at a change cost in a collapse (Q and P change only at a), yet a re-costed
+    neighbour used to cost all its ~6 edges in float64. C (F, 3), the cost cache, holds a
+    16-bit monotone key of every edge's cost in each face's three slots (cost_key), written
+    whenever an edge is costed (_initial_costs, then _best_edge of a: every edge whose cost can
+    have changed, the faces renamed from b to a included); a neighbour's re-cost reads the keys
+    and costs exactly only the edges of the smallest one, about 1.03 per re-cost instead of 6,
+    with the same result to the bit (_cached_pick). Re-costing a vertex went from 152 to 76 ns
+    (icosphere level 4, every vertex in random order), the loop about 8 % faster with the
+    neighbours' lists prefetched (interleaved runs, CPU time, level 6)."""
     nv, nf = len(P), len(T)
     t_alive, v_alive, mark, face_death, counters = E.new_state(nv, nf, vstart, vcount)
     rec = E.new_record(nv)
@@ -338,13 +361,13 @@ def qem_loop(P, T, N0, Q, vstart, vcount, refs, vbound, target, max_cost, min_co
     ring = np.empty(nv + 1, np.int32)
     nbuf = np.empty(nv, np.int32)
     cbuf = np.empty(nv, np.float64)
-    _initial_costs(Q, P, T, t_alive, vstart, vcount, refs, mark, counters, nbuf, best, target_of, pos)
     H = np.empty((nv, 2))
     hpos, hstate = np.full(nv, -1, np.int32), np.zeros(1, np.int64)
-    _queue_all(best, target_of, H, hpos, hstate)
+    _initial_costs(Q, P, T, t_alive, vstart, vcount, refs, mark, counters, nbuf, best, target_of, pos, C, cbuf,
+                   H, hpos, hstate)
     while not _steps(P, T, N0, Q, vstart, vcount, refs, vbound, target, max_cost, min_cos, t_alive, v_alive,
                      mark, face_death, counters, rec, recost, target_of, pos, shared, ring, nbuf, cbuf, H,
-                     hpos, hstate):
+                     hpos, hstate, C):
         refs = E.make_room(refs, vstart, vcount, v_alive, t_alive, counters)
     return E.loop_result(P, T, t_alive, rec, face_death, counters[E.STEP])
 
@@ -356,7 +379,8 @@ def run_qem(prep: Prepared, target: int, *, boundary_weight: float = 100.0, min_
     planes' weighting (WEIGHTINGS), attribute seams and their penalty weight."""
     q = vertex_quadrics(prep, float(boundary_weight), weighting, seams, float(seam_weight))
     return qem_loop(prep.positions, prep.faces, prep.inputs, q, prep.vstart, prep.vcount, prep.refs,
-                    prep.boundary_vertex, int(target), float(max_error), float(min_cos))
+                    prep.boundary_vertex, int(target), float(max_error), float(min_cos),
+                    np.empty((len(prep.faces), 3), np.uint16))
 
 
 @njit(cache=True)
