@@ -38,6 +38,7 @@ app = App(window, settings, OUT / "shots")
 frames(app, 6)
 wait_for_build(app)
 settle(app)
+frames(app, 1)  # the panel shows the stats of the frame before: the first frames of a new mesh may have moved
 results["detail_still_before"] = app.session.status.stats.get("detail")
 # Any frame is over a 1 ms budget, and any rung counts as a saving (NO_GAIN 0), so the test does
 # not depend on how fast this machine draws: the view steps down its ladder as far as the built
