@@ -93,6 +93,7 @@ class GpuMesh:
         self.legend_size = legend_image(self.legend).shape[1::-1]  # (w, h) pixels; (0, 0) without one
         self.view_2d = geometry.view_2d
         self.per_triangle_ids = all(d.mode == "triangles" for d in draws)
+        self.n_triangles = geometry.n_triangles  # those of the mesh itself (not patches, curves, terrain)
 
         self.patches = geometry.patches
         self.patch_vbo = None

@@ -3,7 +3,8 @@
 Multisampling is the expensive part of a frame on a software rasterizer (llvmpipe: about 2.5x
 the single-sampled cost at 1280x720). So while the view changes from frame to frame (orbiting,
 dragging a slider) it is drawn single-sampled straight into the window; once it has been still
-for REFINE_AFTER_S it is drawn once more with the requested MSAA into a texture, and that image
+for REFINE_AFTER_S it is drawn once more with the requested MSAA into a texture (or, for a dense
+mesh on a software rasterizer, at twice the size and averaged down: SUPERSAMPLE), and that image
 is presented until something changes. On a GPU the same scheme costs nothing noticeable.
 
 While it moves and its frames are over budget, a coarser rung of the scene's detail ladder is
@@ -30,6 +31,14 @@ from viewer.renderer import Renderer
 from viewer.settings import CameraParams, DisplayParams
 
 REFINE_AFTER_S = 0.12
+# A software rasterizer's multisampling costs about twice a single-sampled frame when the view is
+# dense (measured on llvmpipe, 2-core Xeon, the 1025² terrain in a 950 x 720 view: MSAA 4x 490 ms,
+# 1x 233-268, 2x2 supersampling 270), and it is dense meshes whose still image takes longest. So
+# there, with 4 samples asked for, the still image is drawn at twice the size each way instead
+# and averaged down 2x2 (four samples a pixel, an ordered grid, shading included); a GPU keeps
+# MSAA, which costs it little. Dense: at least as many triangles as the view has pixels.
+SUPERSAMPLE = 2
+SOFTWARE = ("llvmpipe", "softpipe", "swrast")
 
 
 class ProgressiveView:
@@ -46,6 +55,7 @@ class ProgressiveView:
         self._key = None
         self._changed_at = 0.0
         self.refined = False  # the image on screen is the final, multisampled one
+        self.supersampled = False  # ... drawn at twice the size and averaged down instead (SUPERSAMPLE)
         self.last_pass = ""  # "fast", "refine" or "cached", for stats and tests
         self.meshes = DetailMeshes(ctx)
         self.budget = FrameBudget()
@@ -78,15 +88,30 @@ class ProgressiveView:
             return
         self.level, self._drawn_at = 0, None
         if not self.refined:
-            target = self._target_for(viewport[2:], samples)
-            target.fbo.use()
-            self.renderer.draw(mesh, display, camera, (0, 0, *viewport[2:]), marks)
+            self.supersampled = self._supersample(mesh, display, samples, viewport)
+            if self.supersampled:
+                size = (viewport[2] * SUPERSAMPLE, viewport[3] * SUPERSAMPLE)
+                target = self._target_for(size, 0)
+                target.texture.filter = (moderngl.LINEAR, moderngl.LINEAR)  # the 2x2 average, below
+                target.fbo.use()
+                corners = mesh.legend, mesh.chart
+                mesh.legend, mesh.chart = (), None  # drawn at the view's own size (_corners)
+                try:
+                    self.renderer.draw(mesh, display, camera, (0, 0, *size), marks, pixel_scale=SUPERSAMPLE)
+                finally:
+                    mesh.legend, mesh.chart = corners
+            else:
+                target = self._target_for(viewport[2:], samples)
+                target.fbo.use()
+                self.renderer.draw(mesh, display, camera, (0, 0, *viewport[2:]), marks)
             target.finish()
             self.refined = True
             self.last_pass = "refine"
         else:
             self.last_pass = "cached"
         self._blit(screen, viewport)
+        if self.supersampled:
+            self._corners(mesh, viewport)
 
     # -- the detail ladder ---------------------------------------------------------------
 
@@ -168,19 +193,32 @@ class ProgressiveView:
     def stats(self) -> dict[str, str]:
         """The panel's line on what is on screen."""
         if self.refined:
-            return {"view": "still image (its MSAA render's time above)", "detail": "full"}
+            how = "supersampled 2x2" if self.supersampled else "MSAA"
+            return {"view": f"still image (its {how} render's time above)", "detail": "full"}
         if self.level == 0 or self.level >= len(self.levels):
             return {"detail": "full"}
         return {"detail": f"moving: {self.levels[self.level].label}"}
 
     # -- the still image -----------------------------------------------------------------
 
+    def _supersample(self, mesh: GpuMesh, display: DisplayParams, samples: int, viewport) -> bool:
+        """Whether the still image is supersampled 2x2 instead of multisampled (SUPERSAMPLE)."""
+        software = any(name in self.ctx.info["GL_RENDERER"].lower() for name in SOFTWARE)
+        plain = (mesh.raymarch is None and mesh.patches is None and mesh.terrain is None and not mesh.view_2d
+                 and not mesh.color_by and display.quantity == "none")  # a colour key keeps its own size
+        return software and samples == 4 and plain and mesh.n_triangles >= viewport[2] * viewport[3]
+
     def _blit(self, screen: moderngl.Framebuffer, viewport) -> None:
         screen.use()
         self.ctx.viewport = viewport
         self.ctx.disable(moderngl.DEPTH_TEST | moderngl.BLEND)
-        self._present["u_origin"].value = tuple(viewport[:2])
         self._target.texture.use(0)
+        if self.supersampled:  # the image at twice the size: each pixel's bilinear sample is its 2x2 average
+            self._upscale["u_origin"].value = tuple(map(float, viewport[:2]))
+            self._upscale["u_size"].value = (float(viewport[2]), float(viewport[3]))
+            self._upscale_vao.render(moderngl.TRIANGLES, vertices=3)
+            return
+        self._present["u_origin"].value = tuple(viewport[:2])
         self._vao.render(moderngl.TRIANGLES, vertices=3)
 
     def _target_for(self, size, samples) -> RenderTarget:

@@ -81,11 +81,13 @@ class Renderer:
         return self.program("terrain_gpu.glsl", tuple(stages), **defines)
 
     def draw(self, mesh: GpuMesh, display: DisplayParams, cam: CameraParams, viewport: tuple[int, int, int, int],
-             marks=()) -> None:
+             marks=(), pixel_scale: float = 1.0) -> None:
         """Draw into the bound framebuffer's `viewport` (x, y, width, height in pixels); `marks`:
-        Lines over everything else (the picked element), drawn on top of the surface."""
+        Lines over everything else (the picked element), drawn on top of the surface.
+        `pixel_scale`: target pixels per pixel of the picture (2: supersampled, progressive.py),
+        so widths given in pixels (lines, wireframe) come out the same once scaled down."""
         ctx = self.ctx
-        width, height = viewport[2], viewport[3]
+        width, height = viewport[2] / pixel_scale, viewport[3] / pixel_scale
         ctx.viewport = viewport
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.disable(moderngl.CULL_FACE | moderngl.BLEND)
