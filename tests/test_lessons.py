@@ -186,16 +186,25 @@ def test_plain_text_drops_markup():
     assert text.splitlines() == ["Loop", "====", "bold and it and code", "    β(n) = 3/8", "link (http://x)"]
 
 
-def test_an_edited_lesson_is_read_again_and_a_broken_one_names_its_line(tmp_path):
+def test_an_edited_lesson_is_read_again_and_a_broken_one_names_its_line(tmp_path, monkeypatch):
     import os
 
+    from viewer import lesson
+
+    now = [0.0]
+    monkeypatch.setattr(lesson, "_clock", lambda: now[0])
     path = tmp_path / "x.md"
     path.write_text(GOOD, encoding="utf-8")
     assert load(path).title == "Title"
     path.write_text(GOOD.replace("# Title", "# Edited"), encoding="utf-8")
     os.utime(path, ns=(1, 10**18))  # a new modification time, whatever the clock's resolution
+    now[0] += lesson.RECHECK_S / 2
+    assert load(path).title == "Title"  # the file's time is looked at again only after RECHECK_S
+    now[0] += lesson.RECHECK_S
     assert load(path).title == "Edited"
+    now[0] += lesson.RECHECK_S
     path.write_text(GOOD.replace("setup: current\n", ""), encoding="utf-8")
     os.utime(path, ns=(1, 2 * 10**18))
+    now[0] += lesson.RECHECK_S
     with pytest.raises(LessonError, match=r"x\.md:\d+: question 'Again\?' has no 'setup"):
         load(path)

@@ -24,6 +24,7 @@ The parsing is strict: a malformed question or tour line is an error naming the 
 from __future__ import annotations
 
 import re
+import time
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -78,12 +79,36 @@ def lesson_path(scene: str, topic_value: str | None = None) -> Path:
 
 def load(path: Path) -> Lesson:
     """The lesson in `path`, read again only when the file changes: the panel asks every frame,
-    and a teacher editing the text sees the edit (or its error) in the running window."""
-    try:
-        stamp = path.stat().st_mtime_ns
-    except OSError as exc:
-        raise LessonError(f"{path}: cannot read the lesson ({exc.strerror or exc})") from None
+    and a teacher editing the text sees the edit (or its error) in the running window, within
+    RECHECK_S (the file's time is looked at no more often: a stat a lesson a frame was a tenth
+    of the panel's time)."""
+    stamp = _stamp(path)
+    if isinstance(stamp, OSError):
+        raise LessonError(f"{path}: cannot read the lesson ({stamp.strerror or stamp})") from None
     return _load(path, stamp)
+
+
+RECHECK_S = 0.25
+_clock = time.monotonic  # (tests move it on)
+_STAMPS: dict[Path, tuple[float, object]] = {}  # path -> (when looked at, its mtime or the OSError)
+
+
+def _stamp(path: Path):
+    now = _clock()
+    hit = _STAMPS.get(path)
+    if hit is None or now - hit[0] >= RECHECK_S:
+        try:
+            stamp = path.stat().st_mtime_ns
+        except OSError as exc:
+            stamp = exc
+        if len(_STAMPS) > 256:
+            _STAMPS.clear()
+        hit = _STAMPS[path] = (now, stamp)
+    return hit[1]
+
+
+def _exists(path: Path) -> bool:
+    return not isinstance(_stamp(path), OSError)
 
 
 @lru_cache(maxsize=128)
@@ -97,7 +122,7 @@ def _load(path: Path, stamp: int) -> Lesson:
 
 def scene_lesson(scene: str) -> Lesson | None:
     path = lesson_path(scene)
-    return load(path) if path.is_file() else None
+    return load(path) if _exists(path) else None
 
 
 def topic_lesson(scene: str, params) -> Lesson | None:
@@ -106,7 +131,7 @@ def topic_lesson(scene: str, params) -> Lesson | None:
     if key is None or not hasattr(params, key):
         return None
     path = lesson_path(scene, str(getattr(params, key)))
-    return load(path) if path.is_file() else None
+    return load(path) if _exists(path) else None
 
 
 def lessons_for(scene: str, params) -> tuple[Lesson, ...]:

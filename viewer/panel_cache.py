@@ -39,6 +39,7 @@ class PanelCache:
         self.gui, self.ctx = gui, gui.ctx
         self._fills: list[tuple] = []
         self._last = None  # the content of the last frame
+        self._checked = None  # the last _content answer
         self._cached = None  # the content the image holds
         self._on_screen = None  # the content the window's panel column holds (kept mode), None: unknown
         # whether the window's back buffer keeps the last frame (back_buffer.py): the App sets it
@@ -56,7 +57,8 @@ class PanelCache:
         if self.gui.update_textures():
             self._last = self._cached = None  # a glyph added to the atlas: the same vertices may sample anew
         screen = self.ctx.fbo  # the framebuffer bound now: the window's (or a test's)
-        content = _content(draw_data, fills, screen.size)
+        self._checked = _content(draw_data, fills, screen.size, self._checked)
+        content = self._checked[1]
         last, self._last = self._last, content
         if content is None or content != last:
             self._draw(fills, draw_data)
@@ -102,21 +104,32 @@ class PanelCache:
         self._release_target()
 
 
-def _content(draw_data, fills, screen_size) -> tuple | None:
-    """What the panel's pixels depend on; None when it cannot be cached: no single opaque fill
-    at the framebuffer's lower-left corner, or something drawn outside it."""
+def _content(draw_data, fills, screen_size, last=None) -> tuple:
+    """(what the panel's pixels depend on, the same or None when it cannot be cached: no single
+    opaque fill at the framebuffer's lower-left corner, or something drawn outside it). `last`:
+    the previous call's answer, whose bounds check is not done again for the same bytes (its
+    numpy reductions per draw list were a third of an unchanged panel's cost)."""
     if len(fills) != 1 or fills[0][0][:2] != (0, 0):
-        return None
+        return None, None
     (_, _, fw, fh), _ = fills[0]
     (px, py), (sx, sy) = draw_data.display_pos, draw_data.framebuffer_scale
     fb_h = draw_data.display_size[1] * sy
     if fh < fb_h or fw > screen_size[0] or fh > screen_size[1]:
-        return None  # the fill must span the panel's whole height (imgui's y runs down from the top)
+        return None, None  # the fill must span the panel's whole height (imgui's y runs down from the top)
     parts: list = [tuple(screen_size), (px, py, sx, sy), tuple(fills)]
+    lists = []
     for draw_list in draw_data.cmd_lists:
         vtx, idx = draw_list.vtx_buffer, draw_list.idx_buffer
         vertices = ctypes.string_at(vtx.data_address(), vtx.size() * imgui.VERTEX_SIZE)
         commands = [(tuple(c.clip_rect), c.get_tex_id(), c.elem_count, c.idx_offset) for c in draw_list.cmd_buffer]
+        lists.append((vertices, commands))
+        parts.append(vertices)
+        parts.append(ctypes.string_at(idx.data_address(), idx.size() * imgui.INDEX_SIZE))
+        parts.extend(commands)
+    parts = tuple(parts)
+    if last is not None and last[0] == parts:
+        return last
+    for vertices, commands in lists:
         clips = np.array([c[0] for c in commands if c[2]], np.float64).reshape(-1, 4)
         if vertices and len(clips):
             # what it can cover: its vertices' box, within its commands' clip rectangles
@@ -125,8 +138,5 @@ def _content(draw_data, fills, screen_size) -> tuple | None:
             hi = np.minimum(xy.max(axis=0), clips[:, 2:].max(axis=0))
             if (hi > lo).all() and ((lo[0] - px) * sx < 0 or (hi[0] - px) * sx > fw or (lo[1] - py) * sy < 0
                                     or (hi[1] - py) * sy > fh):
-                return None  # over the 3D view: a popup, a tooltip, the gizmo
-        parts.append(vertices)
-        parts.append(ctypes.string_at(idx.data_address(), idx.size() * imgui.INDEX_SIZE))
-        parts.extend(commands)
-    return tuple(parts)
+                return parts, None  # over the 3D view: a popup, a tooltip, the gizmo
+    return parts, parts
