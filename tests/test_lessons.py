@@ -83,6 +83,13 @@ def test_settings_the_text_mentions_exist(path):
     assert unknown_settings(path.read_text(encoding="utf-8")) == [], path
 
 
+@pytest.mark.parametrize("path", ALL_FILES, ids=lambda p: str(p.relative_to(LESSONS)))
+def test_question_titles_have_no_markdown(path):
+    """A question's title is a plain widget label (lesson_panel.py): markup there shows as is."""
+    titles = [q.text for q in load(path).questions]
+    assert not [t for t in titles if any(m in t for m in ("`", "**", "](", "*"))], path
+
+
 def test_the_settings_check_can_fail():
     text = "Set `sphere.latitudes`, then sphere.nope and\n`display.wirefame`; sphere.obj is a file, bunny.x no section."
     assert unknown_settings(text) == [("display.wirefame", 2), ("sphere.nope", 1)]
