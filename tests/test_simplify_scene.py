@@ -192,12 +192,13 @@ def test_the_edge_cost_heatmap_bins_every_edge_cheapest_first():
 
 
 def test_carried_uvs_colour_the_wedges_and_keep_spot_s_seams():
-    from viewer.scenes.simplify_input import file_uvs, with_uvs
+    from viewer.scenes.simplify_input import file_uvs, with_corner_attributes
 
     g = _build(mesh="spot", attributes="uv")
     mesh = g.source.mesh
     values, index = file_uvs("spot", 0.0)
-    _, carried, carried_index = with_uvs("spot", 0.0, "qem", mesh.n_faces)
+    _, both = with_corner_attributes("spot", 0.0, "qem", mesh.n_faces, "uniform", ("uv",))
+    carried, carried_index = both["uv"]
     # one drawn vertex per wedge, more than the mesh's vertices (seams), each at its vertex
     assert len(g.positions) == len(carried) > mesh.n_vertices
     np.testing.assert_array_equal(g.positions, mesh.positions[g.source.vertex_of])

@@ -8,15 +8,10 @@ import pytest
 
 from imagecompare import compare, load
 from viewer.settings import Settings
-from xserver import run_driver
-
-HERE = Path(__file__).resolve().parent
+from xserver import driver_fixture
 
 
-@pytest.fixture(scope="module")
-def driven(tmp_path_factory):
-    out = tmp_path_factory.mktemp("window")
-    return out, run_driver(HERE / "window_driver.py", out)
+driven = driver_fixture("window_driver.py", "window")
 
 
 def test_panel_is_drawn(driven):

@@ -2,20 +2,12 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
-import pytest
 
-from xserver import run_driver
-
-HERE = Path(__file__).resolve().parent
+from xserver import driver_fixture
 
 
-@pytest.fixture(scope="module")
-def driven(tmp_path_factory):
-    out = tmp_path_factory.mktemp("window-deform")
-    return out, run_driver(HERE / "window_deform_driver.py", out)
+driven = driver_fixture("window_deform_driver.py", "window-deform")
 
 
 def test_a_click_with_pick_handle_adds_a_handle_region_around_the_vertex_under_the_pointer(driven):

@@ -10,17 +10,12 @@ import pytest
 from PIL import Image
 
 from imagecompare import GOLDEN, check_golden, compare, load
-from xserver import run_driver
+from xserver import driver_fixture
 from viewer.offscreen import OffscreenRenderer
 from viewer.settings import Settings
 
-HERE = Path(__file__).resolve().parent
 
-
-@pytest.fixture(scope="module")
-def driven(tmp_path_factory):
-    out = tmp_path_factory.mktemp("window-detail")
-    return out, run_driver(HERE / "window_detail_driver.py", out)
+driven = driver_fixture("window_detail_driver.py", "window-detail")
 
 
 @pytest.fixture(scope="module")

@@ -2,19 +2,10 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
-import pytest
-
-from xserver import run_driver
-
-HERE = Path(__file__).resolve().parent
+from xserver import driver_fixture
 
 
-@pytest.fixture(scope="module")
-def driven(tmp_path_factory):
-    out = tmp_path_factory.mktemp("window-learn")
-    return out, run_driver(HERE / "window_learn_driver.py", out)
+driven = driver_fixture("window_learn_driver.py", "window-learn")
 
 
 def test_page_down_starts_the_tour_and_n_p_step_it(driven):

@@ -4,20 +4,12 @@ after something else drew over it."""
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
-import pytest
 
-from xserver import run_driver
-
-HERE = Path(__file__).resolve().parent
+from xserver import driver_fixture
 
 
-@pytest.fixture(scope="module")
-def driven(tmp_path_factory):
-    out = tmp_path_factory.mktemp("window-panel")
-    return out, run_driver(HERE / "window_panel_driver.py", out)
+driven = driver_fixture("window_panel_driver.py", "window-panel")
 
 
 def test_the_probe_sees_llvmpipe_keep_its_back_buffer_and_a_lost_one(driven):

@@ -2,19 +2,10 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
-import pytest
-
-from xserver import run_driver
-
-HERE = Path(__file__).resolve().parent
+from xserver import driver_fixture
 
 
-@pytest.fixture(scope="module")
-def driven(tmp_path_factory):
-    out = tmp_path_factory.mktemp("window-scenegraph")
-    return out, run_driver(HERE / "window_scenegraph_driver.py", out)
+driven = driver_fixture("window_scenegraph_driver.py", "window-scenegraph")
 
 
 def test_the_panel_lists_the_tree_and_a_row_selects_its_node(driven):

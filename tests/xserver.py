@@ -6,6 +6,7 @@ import os
 import shutil
 import subprocess
 import time
+from pathlib import Path
 
 
 def require(tool: str) -> str:
@@ -69,3 +70,16 @@ def run_driver(script, out) -> dict:
         server.stop()
     assert proc.returncode == 0, f"driver failed:\n{proc.stdout}\n{proc.stderr}"
     return json.loads((out / "results.json").read_text())
+
+
+def driver_fixture(script: str, folder: str):
+    """A module-scoped pytest fixture `driven`: (its output folder, results) of the window driver
+    tests/`script` run once (run_driver) for all the tests of a module."""
+    import pytest
+
+    @pytest.fixture(scope="module")
+    def driven(tmp_path_factory):
+        out = tmp_path_factory.mktemp(folder)
+        return out, run_driver(Path(__file__).resolve().parent / script, out)
+
+    return driven

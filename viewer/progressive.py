@@ -56,6 +56,7 @@ class ProgressiveView:
         self._changed_at = 0.0
         self.refined = False  # the image on screen is the final, multisampled one
         self.supersampled = False  # ... drawn at twice the size and averaged down instead (SUPERSAMPLE)
+        self._renderer_name = ctx.info["GL_RENDERER"].lower()
         self.last_pass = ""  # "fast", "refine" or "cached", for stats and tests
         self.meshes = DetailMeshes(ctx)
         self.budget = FrameBudget()
@@ -203,7 +204,7 @@ class ProgressiveView:
 
     def _supersample(self, mesh: GpuMesh, display: DisplayParams, samples: int, viewport) -> bool:
         """Whether the still image is supersampled 2x2 instead of multisampled (SUPERSAMPLE)."""
-        software = any(name in self.ctx.info["GL_RENDERER"].lower() for name in SOFTWARE)
+        software = any(name in self._renderer_name for name in SOFTWARE)
         plain = (mesh.raymarch is None and mesh.patches is None and mesh.terrain is None and not mesh.view_2d
                  and not mesh.color_by and display.quantity == "none")  # a colour key keeps its own size
         return software and samples == 4 and plain and mesh.n_triangles >= viewport[2] * viewport[3]

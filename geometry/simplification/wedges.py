@@ -107,12 +107,12 @@ def charts(faces: np.ndarray, attributes: dict) -> dict:
         return {}
     g, d, found = _across(faces)
     out = {}
-    for name, (values, index, *penalty) in attributes.items():
+    for name, (values, index, penalty) in attributes.items():
         _, canon = np.unique(values, axis=0, return_inverse=True)
         k = canon.reshape(-1)[index]  # equal values, equal ids: a file may repeat a vt
         # edge c of f meets edge d of g: corner c of f is corner d + 1 of g, corner c + 1 is corner d
         same = found & (k == k[g, (d + 1) % 3]) & (np.roll(k, -1, axis=1) == k[g, d])
-        out[name] = Chart(values, index, np.where(same, g, -1), found & ~same, *penalty)
+        out[name] = Chart(values, index, np.where(same, g, -1), found & ~same, penalty)
     return out
 
 

@@ -106,12 +106,6 @@ def with_corner_attributes(name: str, stamp: float, method: str, target: int, we
     return d.mesh, carried
 
 
-def with_uvs(name: str, stamp: float, method: str, target: int, weighting: str = "uniform"):
-    """(mesh, uv values (W, 2), index (F, 3)): with_corner_attributes for the UVs alone."""
-    mesh, carried = with_corner_attributes(name, stamp, method, target, weighting, ("uv",))
-    return (mesh, *carried["uv"])
-
-
 def carried_info(mesh: TriMesh, carried: dict) -> str:
     """The stats' line: how many wedges each attribute has on how many vertices."""
     parts = [f"{_SHORT[k]} {len(values):,}" for k, (values, _) in carried.items()]
